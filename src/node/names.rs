@@ -301,7 +301,11 @@ pub fn validate_topic_name(name: &str) -> Result<(), NameError> {
         if bytes[i] == b'/' && bytes[i + 1] == b'/' {
             // rcl catches this only after expansion (rmw_validate_full_topic_name); we catch it
             // here too so that a bad remap rule is reported where it is written.
-            return Err(NameError::RepeatedSlash { kind, name: name.into(), index: i + 1 });
+            return Err(NameError::RepeatedSlash {
+                kind,
+                name: name.into(),
+                index: i + 1,
+            });
         }
         if bytes[i] == b'/' && bytes[i + 1].is_ascii_digit() {
             return Err(NameError::TokenStartsWithDigit {
