@@ -1,0 +1,37 @@
+//! MCAP recording and reading, the way rosbag2's MCAP storage does it (`ros2` profile,
+//! `ros2msg` schemas, `cdr` messages, zstd chunks, summary and indexes).
+//!
+//! - [`BagWriter`] writes one file; [`Recorder`] runs one on its own thread behind a bounded
+//!   queue fed by cheap [`RecorderHandle`]s, flushes chunks on a timer, rolls files over by
+//!   size and duration, and reports drops and disk errors through [`RecorderStatus`].
+//! - [`BagReader`] lists a file's topics ([`BagInfo`], as `ros2 bag info`) and iterates its
+//!   messages ([`BagMessages`]), recovering a truncated file up to its last complete chunk.
+
+mod error;
+mod info;
+mod naming;
+mod qos;
+mod reader;
+mod recorder;
+mod scan;
+mod status;
+mod topic;
+mod warning;
+mod writer;
+
+pub use error::{DropReason, RecordError};
+pub use info::{BagInfo, BagMetadata, TopicSummary};
+pub use naming::{bag_file_path, run_stem, UtcTime};
+pub use qos::{
+    offered_qos_profiles_yaml, Durability, History, Liveliness, QosProfile, QosYamlStyle,
+    Reliability, RmwTime,
+};
+pub use reader::{BagMessage, BagMessages, BagReader, BagTopic, TopicFilter};
+pub use recorder::{Recorder, RecorderConfig, RecorderHandle};
+pub use status::{RecorderState, RecorderStatus};
+pub use topic::{definition_text, TopicInfo, DEFINITION_SEPARATOR};
+pub use warning::BagWarning;
+pub use writer::{
+    BagWriteOptions, BagWriter, ChannelId, WrittenFile, CDR_MESSAGE_ENCODING,
+    OFFERED_QOS_PROFILES_KEY, ROS2MSG_SCHEMA_ENCODING, ROS2_PROFILE,
+};

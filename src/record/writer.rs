@@ -1,0 +1,400 @@
+//! [`BagWriter`]: one MCAP file written the way rosbag2's MCAP storage writes it.
+//!
+//! Header profile `ros2`; one schema per type (`pkg/msg/Type`, encoding `ros2msg`, the full
+//! definition text); one channel per topic (message encoding `cdr`, metadata
+//! `offered_qos_profiles`); zstd chunks with message indexes; metadata records; on
+//! [`BagWriter::finish`] a summary section with statistics, chunk indexes and summary offsets.
+//!
+//! Chunks are assembled in memory and written whole when closed, so a file cut short by a crash
+//! ends in at most one incomplete chunk: every chunk closed before it stays readable.
+
+use std::collections::{BTreeMap, HashMap};
+use std::fs::File;
+use std::io::{self, BufWriter, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use crate::record::error::RecordError;
+use crate::record::topic::TopicInfo;
+
+/// The MCAP header profile rosbag2 writes.
+pub const ROS2_PROFILE: &str = "ros2";
+/// Schema encoding of ROS 2 `.msg` definitions.
+pub const ROS2MSG_SCHEMA_ENCODING: &str = "ros2msg";
+/// Message encoding of ROS 2 serialized messages (XCDR1 with the 4-byte encapsulation header).
+pub const CDR_MESSAGE_ENCODING: &str = "cdr";
+/// The channel metadata key rosbag2 stores each topic's offered QoS under.
+pub const OFFERED_QOS_PROFILES_KEY: &str = "offered_qos_profiles";
+
+/// Bytes of an MCAP message record besides its payload (opcode, length, header fields).
+const MESSAGE_RECORD_OVERHEAD_BYTES: u64 = 1 + 8 + 2 + 4 + 8 + 8;
+
+/// How a [`BagWriter`] lays out its file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BagWriteOptions {
+    /// A chunk is closed (compressed and written) once it holds this many uncompressed bytes.
+    /// Default 1 MiB, rosbag2's order of magnitude (768 KiB).
+    pub chunk_size_bytes: u64,
+    /// zstd compression level; 0 is zstd's default (3). Default 0.
+    pub zstd_level: u32,
+    /// `fdatasync` the file after each flush: survives power loss, not only a process crash, at
+    /// the cost of a disk round trip per flush. Default `false`.
+    pub sync_on_flush: bool,
+    /// Refuse to overwrite an existing file. Default `true`.
+    pub create_new: bool,
+}
+
+impl Default for BagWriteOptions {
+    fn default() -> Self {
+        BagWriteOptions {
+            chunk_size_bytes: 1024 * 1024,
+            zstd_level: 0,
+            sync_on_flush: false,
+            create_new: true,
+        }
+    }
+}
+
+/// A channel registered in one file by [`BagWriter::add_topic`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ChannelId(pub u16);
+
+/// What a finished file holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct WrittenFile {
+    /// The file.
+    pub path: PathBuf,
+    /// Messages in it.
+    pub message_count: u64,
+    /// Its size, in bytes.
+    pub size_bytes: u64,
+}
+
+/// Writes one rosbag2-style MCAP file. Not thread safe on its own: the
+/// [`crate::record::Recorder`] runs one on its writer thread.
+pub struct BagWriter {
+    path: PathBuf,
+    mcap: mcap::Writer<CountingSink>,
+    /// A second handle on the file, for `fdatasync`.
+    sync_file: Option<File>,
+    position_bytes: Arc<AtomicU64>,
+    chunk_size_bytes: u64,
+    schemas: HashMap<String, u16>,
+    channels: HashMap<String, Vec<(String, ChannelId)>>,
+    pending_bytes: u64,
+    messages_written: u64,
+    messages_flushed: u64,
+    first_log_time_ns: Option<u64>,
+    failed: bool,
+}
+
+impl std::fmt::Debug for BagWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BagWriter")
+            .field("path", &self.path)
+            .field("messages_written", &self.messages_written)
+            .field("messages_flushed", &self.messages_flushed)
+            .field("failed", &self.failed)
+            .finish_non_exhaustive()
+    }
+}
+
+impl BagWriter {
+    /// Creates `path` and writes the MCAP magic and header (profile `ros2`), flushed to the OS.
+    pub fn create(path: &Path, options: &BagWriteOptions) -> Result<Self, RecordError> {
+        let mut open = File::options();
+        open.write(true);
+        if options.create_new {
+            open.create_new(true);
+        } else {
+            open.create(true).truncate(true);
+        }
+        let file = open.open(path).map_err(|source| RecordError::CreateFile {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let sync_file = if options.sync_on_flush {
+            Some(file.try_clone().map_err(|source| RecordError::CreateFile {
+                path: path.to_path_buf(),
+                source,
+            })?)
+        } else {
+            None
+        };
+        let position_bytes = Arc::new(AtomicU64::new(0));
+        let sink = CountingSink {
+            inner: BufWriter::with_capacity(256 * 1024, file),
+            position_bytes: Arc::clone(&position_bytes),
+        };
+        let write_options = mcap::WriteOptions::new()
+            .profile(ROS2_PROFILE)
+            .library(concat!(
+                "dragline-equilibrium/",
+                env!("CARGO_PKG_VERSION"),
+                " (",
+                "mcap-rust)"
+            ))
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(options.zstd_level)
+            // Compress on the writer thread only: keep the other cores for physics and DDS.
+            .compression_threads(0)
+            // Chunks are closed by us (size or flush), so we know which messages are on disk.
+            .chunk_size(None)
+            // Assemble each chunk in memory and write it whole: a crash cannot leave a chunk
+            // header with placeholder lengths in the middle of the file.
+            .disable_seeking(true);
+        let mcap = mcap::Writer::with_options(sink, write_options)
+            .map_err(|source| RecordError::from_write(path, source))?;
+        let mut writer = BagWriter {
+            path: path.to_path_buf(),
+            mcap,
+            sync_file,
+            position_bytes,
+            chunk_size_bytes: options.chunk_size_bytes.max(1),
+            schemas: HashMap::new(),
+            channels: HashMap::new(),
+            pending_bytes: 0,
+            messages_written: 0,
+            messages_flushed: 0,
+            first_log_time_ns: None,
+            failed: false,
+        };
+        if let Err(err) = writer.flush() {
+            drop(writer);
+            if options.create_new {
+                // We created it and nothing useful is in it: leave no empty bag behind.
+                let _ = std::fs::remove_file(path);
+            }
+            return Err(err);
+        }
+        Ok(writer)
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Bytes handed to the operating system or waiting in the write buffer (the file's size
+    /// after the next flush, less the chunk still being assembled).
+    pub fn size_bytes(&self) -> u64 {
+        self.position_bytes.load(Ordering::Relaxed)
+    }
+
+    /// Messages accepted by [`BagWriter::write`].
+    pub fn messages_written(&self) -> u64 {
+        self.messages_written
+    }
+
+    /// Messages in chunks that have been closed and flushed to the operating system: what a
+    /// `kill -9` now would leave readable.
+    pub fn messages_flushed(&self) -> u64 {
+        self.messages_flushed
+    }
+
+    /// Messages still in the open chunk (lost if the process dies now).
+    pub fn messages_pending(&self) -> u64 {
+        self.messages_written - self.messages_flushed
+    }
+
+    /// Log time of the first message written, in ns.
+    pub fn first_log_time_ns(&self) -> Option<u64> {
+        self.first_log_time_ns
+    }
+
+    /// True once a write has failed; every later call returns [`RecordError::WriterFailed`].
+    pub fn has_failed(&self) -> bool {
+        self.failed
+    }
+
+    fn check_usable(&self) -> Result<(), RecordError> {
+        if self.failed {
+            Err(RecordError::WriterFailed {
+                path: self.path.clone(),
+            })
+        } else {
+            Ok(())
+        }
+    }
+
+    fn fail(&mut self, source: mcap::McapError) -> RecordError {
+        self.failed = true;
+        RecordError::from_write(&self.path, source)
+    }
+
+    /// Registers a topic: its type's schema (once per type name) and its channel (once per
+    /// `(topic, type)`). Registering again returns the existing channel.
+    pub fn add_topic(&mut self, topic: &TopicInfo) -> Result<ChannelId, RecordError> {
+        if let Some(id) = self.channel_of(&topic.topic, &topic.type_name) {
+            return Ok(id);
+        }
+        self.check_usable()?;
+        let schema_id = match self.schemas.get(&topic.type_name) {
+            Some(&id) => id,
+            None => {
+                let id = self
+                    .mcap
+                    .add_schema(
+                        &topic.type_name,
+                        ROS2MSG_SCHEMA_ENCODING,
+                        topic.definition.as_bytes(),
+                    )
+                    .map_err(|e| self.fail(e))?;
+                self.schemas.insert(topic.type_name.clone(), id);
+                id
+            }
+        };
+        let mut metadata = BTreeMap::new();
+        metadata.insert(
+            OFFERED_QOS_PROFILES_KEY.to_string(),
+            topic.offered_qos_profiles.clone(),
+        );
+        let id = self
+            .mcap
+            .add_channel(schema_id, &topic.topic, CDR_MESSAGE_ENCODING, &metadata)
+            .map_err(|e| self.fail(e))?;
+        let id = ChannelId(id);
+        self.channels
+            .entry(topic.topic.clone())
+            .or_default()
+            .push((topic.type_name.clone(), id));
+        Ok(id)
+    }
+
+    /// The channel of `(topic, type_name)` if it is registered in this file.
+    pub fn channel_of(&self, topic: &str, type_name: &str) -> Option<ChannelId> {
+        self.channels
+            .get(topic)?
+            .iter()
+            .find(|(t, _)| t == type_name)
+            .map(|&(_, id)| id)
+    }
+
+    /// Writes one message: `data` is the CDR payload with its encapsulation header,
+    /// `log_time_ns` the receive (or send) time, `publish_time_ns` the send time or the
+    /// message's own stamp, both in ns. Closes the chunk once it reaches the chunk size.
+    pub fn write(
+        &mut self,
+        channel: ChannelId,
+        sequence: u32,
+        log_time_ns: u64,
+        publish_time_ns: u64,
+        data: &[u8],
+    ) -> Result<(), RecordError> {
+        self.check_usable()?;
+        let header = mcap::records::MessageHeader {
+            channel_id: channel.0,
+            sequence,
+            log_time: log_time_ns,
+            publish_time: publish_time_ns,
+        };
+        self.mcap
+            .write_to_known_channel(&header, data)
+            .map_err(|e| self.fail(e))?;
+        self.messages_written += 1;
+        self.first_log_time_ns.get_or_insert(log_time_ns);
+        self.pending_bytes += MESSAGE_RECORD_OVERHEAD_BYTES + data.len() as u64;
+        if self.pending_bytes >= self.chunk_size_bytes {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Writes a metadata record (`name` and a string map, e.g. `dragline` with the rig YAML and
+    /// the node's parameters). Closes and flushes the current chunk first.
+    pub fn write_metadata(
+        &mut self,
+        name: &str,
+        entries: &BTreeMap<String, String>,
+    ) -> Result<(), RecordError> {
+        self.check_usable()?;
+        let metadata = mcap::records::Metadata {
+            name: name.to_string(),
+            metadata: entries.clone(),
+        };
+        self.mcap
+            .write_metadata(&metadata)
+            .map_err(|e| self.fail(e))?;
+        self.flush()
+    }
+
+    /// Closes the open chunk and hands everything to the operating system (and to the disk,
+    /// with `sync_on_flush`): from here on a crash loses nothing written so far.
+    pub fn flush(&mut self) -> Result<(), RecordError> {
+        self.check_usable()?;
+        self.mcap.flush().map_err(|e| self.fail(e))?;
+        if let Some(file) = &self.sync_file {
+            if let Err(source) = file.sync_data() {
+                self.failed = true;
+                return Err(RecordError::Sync {
+                    path: self.path.clone(),
+                    source,
+                });
+            }
+        }
+        self.messages_flushed = self.messages_written;
+        self.pending_bytes = 0;
+        Ok(())
+    }
+
+    /// Closes the last chunk and writes the summary section (schemas, channels, statistics,
+    /// chunk and metadata indexes, summary offsets) and the footer.
+    pub fn finish(mut self) -> Result<WrittenFile, RecordError> {
+        self.check_usable()?;
+        if let Err(e) = self.mcap.finish() {
+            return Err(self.fail(e));
+        }
+        let BagWriter {
+            path,
+            mcap,
+            sync_file,
+            position_bytes,
+            messages_written,
+            ..
+        } = self;
+        let mut sink = mcap.into_inner();
+        sink.flush()
+            .map_err(|source| RecordError::from_write(&path, source.into()))?;
+        if let Some(file) = &sync_file {
+            file.sync_data().map_err(|source| RecordError::Sync {
+                path: path.clone(),
+                source,
+            })?;
+        }
+        Ok(WrittenFile {
+            path,
+            message_count: messages_written,
+            size_bytes: position_bytes.load(Ordering::Relaxed),
+        })
+    }
+}
+
+/// The file behind a buffer, counting the bytes written (the file's logical size).
+struct CountingSink {
+    inner: BufWriter<File>,
+    position_bytes: Arc<AtomicU64>,
+}
+
+impl Write for CountingSink {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.position_bytes.fetch_add(n as u64, Ordering::Relaxed);
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+impl Seek for CountingSink {
+    fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        if pos == SeekFrom::Current(0) {
+            return Ok(self.position_bytes.load(Ordering::Relaxed));
+        }
+        let at = self.inner.seek(pos)?;
+        self.position_bytes.store(at, Ordering::Relaxed);
+        Ok(at)
+    }
+}
