@@ -1,0 +1,152 @@
+//! Rigid bodies (MODEL.md §4): pose, point kinematics, and Newton–Euler dynamics about the
+//! body's own CG with extra point masses (rope half-elements, payload) rigidly attached.
+
+use super::Vec3;
+use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector6};
+
+/// Number of state variables of a body: x (3), v (3), q (4: w, i, j, k), ω (3, body frame).
+pub const BODY_STATES: usize = 13;
+
+/// Mass properties of a body as built from the rig.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    pub name: String,
+    /// The body's own mass (kg), CG at the body origin used by the state.
+    pub mass_kg: f64,
+    /// Inertia about the own CG, body axes (kg·m²).
+    pub inertia_kg_m2: Matrix3<f64>,
+    /// CG in body-reference coordinates (m): reference point = CG − R·cg.
+    pub cg_ref_m: Vec3,
+    /// Characteristic radius (m): the farthest attachment point from the CG, ≥ 1 cm.
+    pub radius_m: f64,
+}
+
+/// Mass properties including attached point masses, about the own CG (body frame).
+#[derive(Debug, Clone, Copy)]
+pub struct MassProps {
+    /// Total mass (kg).
+    pub mass_kg: f64,
+    /// Σ m_k·p_k of the point masses (kg·m), body frame.
+    pub first_moment: Vec3,
+    /// Inertia about the own CG including point masses (kg·m²).
+    pub inertia: Matrix3<f64>,
+}
+
+impl MassProps {
+    pub fn of(body: &Body) -> MassProps {
+        MassProps {
+            mass_kg: body.mass_kg,
+            first_moment: Vec3::zeros(),
+            inertia: body.inertia_kg_m2,
+        }
+    }
+
+    /// Attach a point mass `m` at `p` (relative to the own CG, body frame).
+    pub fn add_point(&mut self, m: f64, p: &Vec3) {
+        self.mass_kg += m;
+        self.first_moment += m * p;
+        self.inertia += m * (Matrix3::identity() * p.norm_squared() - p * p.transpose());
+    }
+
+    /// Composite CG offset from the own CG (m, body frame).
+    pub fn cg_offset(&self) -> Vec3 {
+        self.first_moment / self.mass_kg
+    }
+}
+
+/// Kinematic state of a body read from the state vector.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyKin {
+    /// Own CG position in world (m).
+    pub x: Vec3,
+    /// Own CG velocity in world (m/s).
+    pub v: Vec3,
+    /// Attitude, body to world (normalised).
+    pub q: UnitQuaternion<f64>,
+    /// Rotation matrix body → world.
+    pub rot: Matrix3<f64>,
+    /// Angular velocity, body frame (rad/s).
+    pub omega: Vec3,
+}
+
+impl BodyKin {
+    /// Read from the 13 state numbers of a body.
+    pub fn read(s: &[f64]) -> BodyKin {
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(s[6], s[7], s[8], s[9]));
+        BodyKin {
+            x: Vec3::new(s[0], s[1], s[2]),
+            v: Vec3::new(s[3], s[4], s[5]),
+            q,
+            rot: q.to_rotation_matrix().into_inner(),
+            omega: Vec3::new(s[10], s[11], s[12]),
+        }
+    }
+
+    /// World position and velocity of the point `rel` (relative to the own CG, body frame).
+    pub fn point(&self, rel: &Vec3) -> (Vec3, Vec3) {
+        (
+            self.x + self.rot * rel,
+            self.v + self.rot * self.omega.cross(rel),
+        )
+    }
+}
+
+/// Write a body's state.
+pub fn write_state(s: &mut [f64], x: &Vec3, v: &Vec3, q: &UnitQuaternion<f64>, omega: &Vec3) {
+    s[0..3].copy_from_slice(x.as_slice());
+    s[3..6].copy_from_slice(v.as_slice());
+    s[6] = q.w;
+    s[7] = q.i;
+    s[8] = q.j;
+    s[9] = q.k;
+    s[10..13].copy_from_slice(omega.as_slice());
+}
+
+/// State derivative of a body (MODEL.md eqs. 6-9 written about the own CG with attached point
+/// masses): given the total force (world) and the moment about the own CG (body frame),
+/// including gravity and artificial loads, fill the 13 derivative numbers.
+///
+/// With r̄ the composite CG offset, a the own-CG acceleration (body frame) and α:
+/// `M a − M [r̄]× α = Rᵀ F − M ω×(ω×r̄)` and `M [r̄]× a + I α = M_O − ω×(I ω)`.
+pub fn derivative(
+    kin: &BodyKin,
+    props: &MassProps,
+    force_w: &Vec3,
+    moment_b: &Vec3,
+    raw_q: &[f64],
+    out: &mut [f64],
+) {
+    let m = props.mass_kg;
+    let rbar = props.cg_offset();
+    let w = kin.omega;
+    let i = &props.inertia;
+    let f_b = kin.rot.transpose() * force_w - m * w.cross(&w.cross(&rbar));
+    let m_b = moment_b - w.cross(&(i * w));
+    let skew = rbar.cross_matrix() * m;
+    let mut a = Matrix6::<f64>::zeros();
+    a.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * m));
+    a.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew));
+    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew);
+    a.fixed_view_mut::<3, 3>(3, 3).copy_from(i);
+    let rhs = Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z);
+    // The matrix is symmetric positive definite for positive masses and a PD inertia.
+    let sol = a
+        .cholesky()
+        .map(|c| c.solve(&rhs))
+        .unwrap_or_else(Vector6::zeros);
+    let acc_w = kin.rot * Vec3::new(sol[0], sol[1], sol[2]);
+    out[0..3].copy_from_slice(kin.v.as_slice());
+    out[3..6].copy_from_slice(acc_w.as_slice());
+    // q̇ = ½ q ⊗ (0, ω), on the raw (unnormalised) quaternion of the stage.
+    let (qw, qv) = (raw_q[0], Vec3::new(raw_q[1], raw_q[2], raw_q[3]));
+    let dw = -0.5 * qv.dot(&w);
+    let dv = 0.5 * (qw * w + qv.cross(&w));
+    out[6] = dw;
+    out[7] = dv.x;
+    out[8] = dv.y;
+    out[9] = dv.z;
+    out[10] = sol[3];
+    out[11] = sol[4];
+    out[12] = sol[5];
+}

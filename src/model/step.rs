@@ -1,0 +1,94 @@
+//! The RK4 time step from the stiffest element (MODEL.md §7).
+//!
+//! The largest eigenvalue λ of M⁻¹K is bounded Gershgorin-style: each element of high-frequency
+//! stiffness k = K_s + K_v between nodes of inverse masses w_a, w_b adds k·(w_a + √(w_a w_b)) to
+//! node a's row (and symmetrically to b's). A body point's inverse mass is 1/M plus the largest
+//! rotational term of [p]×ᵀ I⁻¹ [p]×. RK4 is stable for ω·dt ≤ 2√2 on the imaginary axis.
+
+use super::rope::{self, End};
+use super::system::{Drive, System};
+use super::Vec3;
+use serde::Serialize;
+
+/// RK4's stability limit on the imaginary axis (ω·dt).
+pub const RK4_LIMIT: f64 = 2.828_427_124_746_19;
+
+/// The chosen step and what bounds it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeStep {
+    /// The step (s): `safety · 2√2 / ω_max`.
+    pub dt_s: f64,
+    /// Highest natural frequency estimate (rad/s).
+    pub omega_max_rad_s: f64,
+    /// The segment (or body) whose row gave ω_max.
+    pub limited_by: String,
+}
+
+fn point_inv_mass(sys: &System, body: usize, rel: &Vec3) -> f64 {
+    let b = &sys.bodies[body];
+    let inv_i = b
+        .inertia_kg_m2
+        .try_inverse()
+        .unwrap_or_else(nalgebra::Matrix3::zeros);
+    let px = rel.cross_matrix();
+    let rot = px.transpose() * inv_i * px;
+    let eig = rot.symmetric_eigenvalues().max();
+    1.0 / b.mass_kg + eig.max(0.0)
+}
+
+/// The stable step for the lengths in `drive` and state `y` (sheave splits).
+pub fn stable_time_step(sys: &System, drive: &Drive, y: &[f64], safety: f64) -> TimeStep {
+    // Rows: beads first, then one per body.
+    let mut rows = vec![0.0; sys.n_beads + sys.bodies.len()];
+    let mut owner: Vec<String> = vec![String::new(); rows.len()];
+    for s in &sys.strands {
+        let name = sys.segments[s.segment].name.clone();
+        let (l0, _) = sys.strand_length(s, drive, y);
+        let le = s.element_length(l0);
+        let (ks, kv) = rope::stiffness(&s.material, le);
+        let k = ks + kv;
+        let wb = 1.0 / s.bead_mass(l0);
+        let node = |e: &End| -> (Option<usize>, f64) {
+            match e {
+                End::Machine(_) => (None, 0.0),
+                End::Body { body, rel_m } => {
+                    (Some(sys.n_beads + body), point_inv_mass(sys, *body, rel_m))
+                }
+            }
+        };
+        for j in 0..=s.particles {
+            let a = if j == 0 {
+                node(&s.start)
+            } else {
+                (Some(s.bead_index + j - 1), wb)
+            };
+            let b = if j == s.particles {
+                node(&s.end)
+            } else {
+                (Some(s.bead_index + j), wb)
+            };
+            let cross = (a.1 * b.1).sqrt();
+            for (me, w) in [a, b] {
+                if let Some(r) = me {
+                    rows[r] += k * (w + cross);
+                    owner[r] = name.clone();
+                }
+            }
+        }
+    }
+    let (imax, lam) = rows.iter().enumerate().fold(
+        (0, 0.0),
+        |acc, (i, &l)| if l > acc.1 { (i, l) } else { acc },
+    );
+    let omega = lam.sqrt().max(1e-9);
+    let limited_by = if imax >= sys.n_beads {
+        format!("body {}", sys.bodies[imax - sys.n_beads].name)
+    } else {
+        owner[imax].clone()
+    };
+    TimeStep {
+        dt_s: safety * RK4_LIMIT / omega,
+        omega_max_rad_s: omega,
+        limited_by,
+    }
+}

@@ -1,0 +1,685 @@
+//! Read and validate a rig file (`dragline-rig/1` YAML, SI units) into a `RigSpec`.
+
+use super::error::RigError;
+use super::spec::*;
+use super::yaml::{join, Child, Node};
+use nalgebra::Matrix3;
+use serde_yaml_ng::Value;
+
+/// The schema tag every rig file must carry.
+pub const SCHEMA: &str = "dragline-rig/1";
+
+/// The reference 1/16-scale rig, embedded in the binary.
+pub const REFERENCE_RIG_YAML: &str = include_str!("../../config/reference-rig.yaml");
+
+/// The embedded reference rig, parsed.
+pub fn reference_rig() -> RigSpec {
+    // The embedded file is part of the program and covered by tests; failing here is a build defect.
+    match parse_rig(REFERENCE_RIG_YAML) {
+        Ok(rig) => rig,
+        Err(e) => panic!("embedded reference rig is invalid: {e}"),
+    }
+}
+
+/// Read a rig file from disk.
+pub fn load_rig_file(path: &std::path::Path) -> Result<RigSpec, RigError> {
+    let text = std::fs::read_to_string(path).map_err(|e| RigError::Io {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    parse_rig(&text)
+}
+
+/// Parse rig YAML text.
+pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
+    let value: Value = serde_yaml_ng::from_str(text).map_err(|e| RigError::Yaml {
+        at: e
+            .location()
+            .map(|l| format!(" at line {}, column {}", l.line(), l.column()))
+            .unwrap_or_default(),
+        reason: e.to_string(),
+    })?;
+    let root = Node::root(&value);
+    if !root.is_mapping() {
+        return Err(RigError::WrongType {
+            field: "(top level)".into(),
+            expected: "a mapping".into(),
+            found: "something else".into(),
+        });
+    }
+    let schema = root.req("schema")?;
+    let tag = schema.node().str()?;
+    if tag != SCHEMA {
+        return Err(RigError::Invalid {
+            field: "schema".into(),
+            problem: format!("is `{tag}`; this program reads `{SCHEMA}`"),
+        });
+    }
+    check_units(&root)?;
+    let name = match root.opt("name")? {
+        Some(c) => c.node().str()?.to_string(),
+        None => "unnamed rig".to_string(),
+    };
+    let gravity_m_s2 = root.req("gravity")?.node().positive()?;
+    let machine = parse_machine(&root.req("machine")?)?;
+    let bodies = parse_bodies(&root.req("bodies")?)?;
+    let ropes = parse_ropes(&root.req("ropes")?, &machine, &bodies)?;
+    let bucket = bodies
+        .iter()
+        .position(|b| b.name == "bucket")
+        .ok_or_else(|| RigError::Missing {
+            field: "bodies.bucket".into(),
+        })?;
+    check_reels(&ropes)?;
+    check_topology(&bodies, &ropes)?;
+    let presets = parse_presets(&root, &bodies, &ropes)?;
+    let default_preset = match root.opt("default_artificial_loads")? {
+        Some(c) => {
+            let want = c.node().str()?;
+            presets
+                .iter()
+                .position(|p| p.name == want)
+                .ok_or_else(|| RigError::Invalid {
+                    field: c.path.clone(),
+                    problem: format!(
+                        "names preset `{want}` but the file defines {}",
+                        names(presets.iter().map(|p| p.name.as_str()))
+                    ),
+                })?
+        }
+        None => 0,
+    };
+    if presets.is_empty() {
+        return Err(RigError::Missing {
+            field: "artificial_loads_<name> (at least one preset, e.g. artificial_loads_paper)"
+                .into(),
+        });
+    }
+    let limits = parse_limits(&root.req("limits")?, &machine)?;
+    let settle = parse_settle(root.opt("settle")?)?;
+    let payload = match root.opt("payload")? {
+        Some(c) => parse_payload(&c.node(), &limits)?,
+        None => Payload::default(),
+    };
+    Ok(RigSpec {
+        name,
+        gravity_m_s2,
+        machine,
+        bodies,
+        ropes,
+        presets,
+        default_preset,
+        limits,
+        settle,
+        payload,
+        bucket,
+    })
+}
+
+fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
+    let v: Vec<String> = it.map(|s| format!("`{s}`")).collect();
+    if v.is_empty() {
+        "none".into()
+    } else {
+        v.join(", ")
+    }
+}
+
+fn check_units(root: &Node) -> Result<(), RigError> {
+    let units = root.req("units")?;
+    for (key, si) in [
+        ("length", "m"),
+        ("mass", "kg"),
+        ("time", "s"),
+        ("force", "N"),
+        ("angle", "rad"),
+    ] {
+        let c = units.node().req(key)?;
+        let found = c.node().str()?;
+        if found != si {
+            return Err(RigError::Unit {
+                field: c.path.clone(),
+                found: found.into(),
+                expected: si.into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn parse_machine(m: &Child) -> Result<MachineSpec, RigError> {
+    let node = m.node();
+    let mut points = Vec::new();
+    let mut hoist = None;
+    let mut drag = None;
+    for (key, c) in node.entries()? {
+        match key.as_str() {
+            "hoist_reel_offset" => hoist = Some(c.node().non_negative()?),
+            "drag_reel_offset" => drag = Some(c.node().non_negative()?),
+            _ => points.push(MachinePoint {
+                name: key,
+                position_m: c.node().vec3()?,
+            }),
+        }
+    }
+    for needed in ["boom_point", "fairlead"] {
+        if !points.iter().any(|p| p.name == needed) {
+            return Err(RigError::Missing {
+                field: join(&m.path, needed),
+            });
+        }
+    }
+    Ok(MachineSpec {
+        points,
+        hoist_reel_offset_m: hoist.ok_or_else(|| RigError::Missing {
+            field: join(&m.path, "hoist_reel_offset"),
+        })?,
+        drag_reel_offset_m: drag.ok_or_else(|| RigError::Missing {
+            field: join(&m.path, "drag_reel_offset"),
+        })?,
+    })
+}
+
+fn parse_inertia(c: &Child) -> Result<Matrix3<f64>, RigError> {
+    let node = c.node();
+    let n = node.value.as_sequence().map(|s| s.len()).unwrap_or(0);
+    let m = match n {
+        3 => {
+            let d = node.numbers(3)?;
+            Matrix3::from_diagonal(&nalgebra::Vector3::new(d[0], d[1], d[2]))
+        }
+        6 => {
+            // Ixx, Iyy, Izz, Ixy, Ixz, Iyz (tensor components, not products of inertia).
+            let d = node.numbers(6)?;
+            Matrix3::new(d[0], d[3], d[4], d[3], d[1], d[5], d[4], d[5], d[2])
+        }
+        _ => {
+            return Err(RigError::WrongType {
+                field: c.path.clone(),
+                expected: "[Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg*m^2)".into(),
+                found: format!("a value with {n} entries"),
+            })
+        }
+    };
+    if m.cholesky().is_none() {
+        return Err(RigError::Invalid {
+            field: c.path.clone(),
+            problem: "must be positive definite (every principal moment > 0)".into(),
+        });
+    }
+    Ok(m)
+}
+
+fn parse_bodies(b: &Child) -> Result<Vec<BodySpec>, RigError> {
+    let mut out = Vec::new();
+    for (name, c) in b.node().entries()? {
+        let n = c.node();
+        let mass_kg = n.req("mass")?.node().positive()?;
+        let cg_m = n.req("cg")?.node().vec3()?;
+        let inertia_kg_m2 = parse_inertia(&n.req("inertia")?)?;
+        let mut points = Vec::new();
+        for (pname, pc) in n.req("points")?.node().entries()? {
+            points.push(BodyPoint {
+                name: pname,
+                position_m: pc.node().vec3()?,
+            });
+        }
+        out.push(BodySpec {
+            name,
+            mass_kg,
+            cg_m,
+            inertia_kg_m2,
+            points,
+        });
+    }
+    if out.is_empty() {
+        return Err(RigError::Invalid {
+            field: b.path.clone(),
+            problem: "defines no body".into(),
+        });
+    }
+    Ok(out)
+}
+
+/// Resolve `owner.point` to an anchor.
+fn parse_anchor(
+    c: &Child,
+    machine: &MachineSpec,
+    bodies: &[BodySpec],
+) -> Result<(Anchor, String), RigError> {
+    let text = c.node().str()?;
+    let (owner, point) = text.split_once('.').ok_or_else(|| RigError::Invalid {
+        field: c.path.clone(),
+        problem: format!(
+            "is `{text}`; expected `owner.point`, e.g. `bucket.arch` or `machine.boom_point`"
+        ),
+    })?;
+    if owner == "machine" {
+        let idx = machine
+            .points
+            .iter()
+            .position(|p| p.name == point)
+            .ok_or_else(|| RigError::UnknownPoint {
+                field: c.path.clone(),
+                owner: "machine".into(),
+                point: point.into(),
+                known: names(machine.points.iter().map(|p| p.name.as_str())),
+            })?;
+        return Ok((Anchor::Machine { point: idx }, text.into()));
+    }
+    let body =
+        bodies
+            .iter()
+            .position(|b| b.name == owner)
+            .ok_or_else(|| RigError::UnknownBody {
+                field: c.path.clone(),
+                body: owner.into(),
+                known: names(bodies.iter().map(|b| b.name.as_str())),
+            })?;
+    let idx = bodies[body]
+        .points
+        .iter()
+        .position(|p| p.name == point)
+        .ok_or_else(|| RigError::UnknownPoint {
+            field: c.path.clone(),
+            owner: owner.into(),
+            point: point.into(),
+            known: names(bodies[body].points.iter().map(|p| p.name.as_str())),
+        })?;
+    Ok((Anchor::Body { body, point: idx }, text.into()))
+}
+
+fn parse_ropes(
+    r: &Child,
+    machine: &MachineSpec,
+    bodies: &[BodySpec],
+) -> Result<Vec<RopeSpec>, RigError> {
+    let mut out = Vec::new();
+    for (name, c) in r.node().entries()? {
+        let n = c.node();
+        let (from, from_text) = parse_anchor(&n.req("from")?, machine, bodies)?;
+        let (to, to_text) = parse_anchor(&n.req("to")?, machine, bodies)?;
+        if from == to {
+            return Err(RigError::Invalid {
+                field: join(&c.path, "to"),
+                problem: format!("is the same point as `from` ({from_text} = {to_text})"),
+            });
+        }
+        let particles_child = n.req("particles")?;
+        let particles = particles_child.node().usize()?;
+        if particles == 0 {
+            return Err(RigError::Invalid {
+                field: particles_child.path.clone(),
+                problem: "must be at least 1".into(),
+            });
+        }
+        let length_child = n.req("length")?;
+        let length = if length_child.node().is_mapping() {
+            let reel_child = length_child.node().req("reeled")?;
+            let reel = match reel_child.node().str()? {
+                "hoist" => Reel::Hoist,
+                "drag" => Reel::Drag,
+                other => {
+                    return Err(RigError::Invalid {
+                        field: reel_child.path.clone(),
+                        problem: format!("is `{other}`; a rope is reeled on `hoist` or `drag`"),
+                    })
+                }
+            };
+            RopeLength::Reeled { reel }
+        } else {
+            RopeLength::Fixed {
+                length_m: length_child.node().positive()?,
+            }
+        };
+        let via = match n.opt("via")? {
+            Some(v) => {
+                let (anchor, text) = parse_anchor(&v, machine, bodies)?;
+                let Anchor::Body { body, point } = anchor else {
+                    return Err(RigError::Invalid {
+                        field: v.path.clone(),
+                        problem: format!("is `{text}`; a sheave must sit on a body"),
+                    });
+                };
+                let split_child = n.req("particles_split")?;
+                let split = split_child.node().numbers(2)?;
+                let a = split[0] as usize;
+                let b = split[1] as usize;
+                if split[0] < 1.0
+                    || split[1] < 1.0
+                    || split[0].fract() != 0.0
+                    || split[1].fract() != 0.0
+                    || a + b != particles
+                {
+                    return Err(RigError::Invalid {
+                        field: split_child.path.clone(),
+                        problem: format!(
+                            "must be two whole numbers ≥ 1 adding up to particles ({particles}), found [{}, {}]",
+                            split[0], split[1]
+                        ),
+                    });
+                }
+                if matches!(length, RopeLength::Reeled { .. }) {
+                    return Err(RigError::Invalid {
+                        field: v.path.clone(),
+                        problem: "a reeled rope over a sheave is not supported".into(),
+                    });
+                }
+                Some(SheaveSpec {
+                    body,
+                    point,
+                    particles_split: [a, b],
+                })
+            }
+            None => None,
+        };
+        out.push(RopeSpec {
+            name,
+            from,
+            to,
+            via,
+            particles,
+            mass_per_length_kg_m: n.req("mass_per_length")?.node().positive()?,
+            length,
+            ea_static_n: n.req("ea_static")?.node().positive()?,
+            ea_dynamic_arm_n: n.req("ea_dynamic_arm")?.node().non_negative()?,
+            relaxation_time_s: n.req("relaxation_time")?.node().positive()?,
+        });
+    }
+    Ok(out)
+}
+
+fn check_reels(ropes: &[RopeSpec]) -> Result<(), RigError> {
+    for (reel, word) in [(Reel::Hoist, "hoist"), (Reel::Drag, "drag")] {
+        let count = ropes
+            .iter()
+            .filter(|r| r.length == RopeLength::Reeled { reel })
+            .count();
+        if count != 1 {
+            return Err(RigError::Invalid {
+                field: "ropes".into(),
+                problem: format!(
+                    "must have exactly one rope with `length: {{reeled: {word}}}`, found {count}"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Every body must hang from the machine through ropes: no body (or group) may be free.
+fn check_topology(bodies: &[BodySpec], ropes: &[RopeSpec]) -> Result<(), RigError> {
+    let owner = |a: &Anchor| match a {
+        Anchor::Machine { .. } => None,
+        Anchor::Body { body, .. } => Some(*body),
+    };
+    let mut grounded = vec![false; bodies.len()];
+    let mut attached = vec![false; bodies.len()];
+    for r in ropes {
+        for a in [&r.from, &r.to] {
+            if let Some(b) = owner(a) {
+                attached[b] = true;
+            }
+        }
+        if let Some(v) = &r.via {
+            attached[v.body] = true;
+        }
+    }
+    if let Some(b) = attached.iter().position(|a| !a) {
+        return Err(RigError::FreeBody {
+            body: bodies[b].name.clone(),
+            why: "no rope is attached to it (add a rope whose `from` or `to` names it)".into(),
+        });
+    }
+    // Flood from the machine through the ropes.
+    loop {
+        let mut changed = false;
+        for r in ropes {
+            let mut ends: Vec<Option<usize>> = vec![owner(&r.from), owner(&r.to)];
+            if let Some(v) = &r.via {
+                ends.push(Some(v.body));
+            }
+            let touches_ground = ends.iter().any(|e| match e {
+                None => true,
+                Some(b) => grounded[*b],
+            });
+            if touches_ground {
+                for b in ends.into_iter().flatten() {
+                    if !grounded[b] {
+                        grounded[b] = true;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    if let Some(b) = grounded.iter().position(|g| !g) {
+        return Err(RigError::FreeBody {
+            body: bodies[b].name.clone(),
+            why: "no chain of ropes connects it to a machine point, so nothing holds it up".into(),
+        });
+    }
+    Ok(())
+}
+
+fn parse_law(n: &Node, force: bool) -> Result<LoadLaw, RigError> {
+    let (f, mx, mn, rate) = if force {
+        ("force_factor", "max_force", "min_force", "damping_rate")
+    } else {
+        (
+            "moment_factor",
+            "max_moment",
+            "min_moment",
+            "angular_damping_rate",
+        )
+    };
+    let get = |k: &str, default: f64| -> Result<f64, RigError> {
+        match n.opt(k)? {
+            Some(c) => c.node().non_negative(),
+            None => Ok(default),
+        }
+    };
+    let law = LoadLaw {
+        rate_per_s: get(rate, 0.0)?,
+        factor: get(f, 0.0)?,
+        min: get(mn, 0.0)?,
+        max: get(mx, f64::INFINITY)?,
+    };
+    if law.min > law.max {
+        return Err(RigError::Invalid {
+            field: join(n.path, mn),
+            problem: format!("({}) exceeds `{mx}` ({})", law.min, law.max),
+        });
+    }
+    Ok(law)
+}
+
+fn parse_member(n: &Node) -> Result<MemberLoads, RigError> {
+    Ok(MemberLoads {
+        force: parse_law(n, true)?,
+        moment: parse_law(n, false)?,
+    })
+}
+
+fn parse_presets(
+    root: &Node,
+    bodies: &[BodySpec],
+    ropes: &[RopeSpec],
+) -> Result<Vec<ArtificialPreset>, RigError> {
+    let mut presets = Vec::new();
+    for (key, c) in root.entries()? {
+        let Some(name) = key.strip_prefix("artificial_loads_") else {
+            continue;
+        };
+        let n = c.node();
+        let default = match n.opt("default")? {
+            Some(d) => Some(parse_member(&d.node())?),
+            None => None,
+        };
+        let mut rope_loads: Vec<Option<MemberLoads>> = vec![None; ropes.len()];
+        let mut body_loads: Vec<Option<MemberLoads>> = vec![None; bodies.len()];
+        let mut time = (0.3, 0.3, 0.0);
+        for (member, mc) in n.entries()? {
+            match member.as_str() {
+                "applies_to" | "default" => continue,
+                "time_factor" => {
+                    let t = mc.node();
+                    time = (
+                        t.req("ramp_up")?.node().non_negative()?,
+                        t.req("ramp_down")?.node().non_negative()?,
+                        t.req("while_moving")?.node().non_negative()?,
+                    );
+                    continue;
+                }
+                _ => {}
+            }
+            let loads = parse_member(&mc.node())?;
+            if let Some(i) = ropes.iter().position(|r| r.name == member) {
+                rope_loads[i] = Some(loads);
+            } else if let Some(i) = bodies.iter().position(|b| b.name == member) {
+                body_loads[i] = Some(loads);
+            } else {
+                return Err(RigError::Invalid {
+                    field: mc.path.clone(),
+                    problem: "is neither a rope nor a body of this rig".into(),
+                });
+            }
+        }
+        let fill = |v: Vec<Option<MemberLoads>>, what: &str, names_of: &dyn Fn(usize) -> String| {
+            v.into_iter()
+                .enumerate()
+                .map(|(i, l)| {
+                    l.or(default).ok_or_else(|| RigError::Missing {
+                        field: format!("{}.{} (or a `default` entry; {what})", c.path, names_of(i)),
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let ropes_l = fill(rope_loads, "rope", &|i| ropes[i].name.clone())?;
+        let bodies_l = fill(body_loads, "body", &|i| bodies[i].name.clone())?;
+        if time.2 > 1.0 {
+            return Err(RigError::Invalid {
+                field: join(&c.path, "time_factor.while_moving"),
+                problem: "must be within [0, 1]".into(),
+            });
+        }
+        presets.push(ArtificialPreset {
+            name: name.to_string(),
+            ropes: ropes_l,
+            bodies: bodies_l,
+            ramp_up_s: time.0,
+            ramp_down_s: time.1,
+            while_moving: time.2,
+        });
+    }
+    Ok(presets)
+}
+
+fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
+    let n = l.node();
+    let hoist_child = n.req("hoist_length")?;
+    let hoist = hoist_child.node().range()?;
+    if hoist[0] <= machine.hoist_reel_offset_m {
+        return Err(RigError::Invalid {
+            field: hoist_child.path.clone(),
+            problem: format!(
+                "minimum {} m leaves no free rope: it must exceed machine.hoist_reel_offset ({} m)",
+                hoist[0], machine.hoist_reel_offset_m
+            ),
+        });
+    }
+    let drag_child = n.req("drag_length")?;
+    let drag = drag_child.node().range()?;
+    if drag[0] <= machine.drag_reel_offset_m {
+        return Err(RigError::Invalid {
+            field: drag_child.path.clone(),
+            problem: format!(
+                "minimum {} m leaves no free rope: it must exceed machine.drag_reel_offset ({} m)",
+                drag[0], machine.drag_reel_offset_m
+            ),
+        });
+    }
+    let az = match n.opt("boom_azimuth")? {
+        Some(c) => c.node().range()?,
+        None => [-std::f64::consts::PI, std::f64::consts::PI],
+    };
+    let opt = |k: &str, d: f64| -> Result<f64, RigError> {
+        match n.opt(k)? {
+            Some(c) => c.node().f64(),
+            None => Ok(d),
+        }
+    };
+    Ok(Limits {
+        hoist_length_m: hoist,
+        drag_length_m: drag,
+        boom_azimuth_rad: az,
+        ground_z_m: opt("ground_z", 0.0)?,
+        min_hoist_tension_fraction: opt("min_hoist_tension_fraction", 0.01)?,
+        max_payload_kg: match n.opt("max_payload")? {
+            Some(c) => c.node().non_negative()?,
+            None => 0.0,
+        },
+    })
+}
+
+fn parse_settle(s: Option<Child>) -> Result<SettleSpec, RigError> {
+    let mut spec = SettleSpec {
+        rest_speed_m_s: 1e-4,
+        rest_angular_rate_rad_s: 1e-3,
+        rest_force_residual: 1e-6,
+        rest_hold_s: 0.1,
+        max_time_s: 60.0,
+        reel_speed_m_s: 0.1524,
+        swing_speed_rad_s: 0.2,
+        time_step_safety: 0.5,
+    };
+    let Some(s) = s else { return Ok(spec) };
+    let n = s.node();
+    let fields: [(&str, &mut f64); 8] = [
+        ("rest_speed", &mut spec.rest_speed_m_s),
+        ("rest_angular_rate", &mut spec.rest_angular_rate_rad_s),
+        ("rest_force_residual", &mut spec.rest_force_residual),
+        ("rest_hold", &mut spec.rest_hold_s),
+        ("max_time", &mut spec.max_time_s),
+        ("reel_speed", &mut spec.reel_speed_m_s),
+        ("swing_speed", &mut spec.swing_speed_rad_s),
+        ("time_step_safety", &mut spec.time_step_safety),
+    ];
+    for (key, slot) in fields {
+        if let Some(c) = n.opt(key)? {
+            *slot = c.node().positive()?;
+        }
+    }
+    if spec.time_step_safety > 1.0 {
+        return Err(RigError::Invalid {
+            field: join(&s.path, "time_step_safety"),
+            problem: format!(
+                "is {}; above 1 the RK4 step exceeds its stability limit",
+                spec.time_step_safety
+            ),
+        });
+    }
+    Ok(spec)
+}
+
+/// Parse a payload mapping `{mass: kg, cg: [x, y, z]}` (bucket frame, m).
+pub fn parse_payload(n: &Node, limits: &Limits) -> Result<Payload, RigError> {
+    let mass_child = n.req("mass")?;
+    let mass_kg = mass_child.node().non_negative()?;
+    if mass_kg > limits.max_payload_kg {
+        return Err(RigError::Invalid {
+            field: mass_child.path.clone(),
+            problem: format!(
+                "is {mass_kg} kg, above limits.max_payload ({} kg)",
+                limits.max_payload_kg
+            ),
+        });
+    }
+    Ok(Payload {
+        mass_kg,
+        cg_m: n.req("cg")?.node().vec3()?,
+    })
+}

@@ -1,0 +1,198 @@
+//! A small typed walker over a YAML tree that keeps the dotted path of every value it reads,
+//! so that each error names the field it is about.
+
+use super::error::RigError;
+use super::spec::Vec3;
+use serde_yaml_ng::Value;
+
+/// A YAML value with the path it was reached by.
+#[derive(Clone, Copy)]
+pub struct Node<'a> {
+    pub path: &'a str,
+    pub value: &'a Value,
+}
+
+/// Owned path + borrowed value, for children.
+pub struct Child<'a> {
+    pub path: String,
+    pub value: &'a Value,
+}
+
+impl<'a> Child<'a> {
+    pub fn node(&self) -> Node<'_> {
+        Node {
+            path: &self.path,
+            value: self.value,
+        }
+    }
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "nothing (null)",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Sequence(_) => "a list",
+        Value::Mapping(_) => "a mapping",
+        Value::Tagged(_) => "a tagged value",
+    }
+}
+
+/// Join a parent path and a key.
+pub fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+impl<'a> Node<'a> {
+    pub fn root(value: &'a Value) -> Node<'a> {
+        Node { path: "", value }
+    }
+
+    fn wrong(&self, expected: &str) -> RigError {
+        RigError::WrongType {
+            field: self.path.to_string(),
+            expected: expected.to_string(),
+            found: kind(self.value).to_string(),
+        }
+    }
+
+    /// The child under `key`, or None if absent (or null).
+    pub fn opt(&self, key: &str) -> Result<Option<Child<'a>>, RigError> {
+        let map = self
+            .value
+            .as_mapping()
+            .ok_or_else(|| self.wrong("a mapping"))?;
+        Ok(map.get(key).filter(|v| !v.is_null()).map(|value| Child {
+            path: join(self.path, key),
+            value,
+        }))
+    }
+
+    /// The child under `key`; a missing key is an error naming it.
+    pub fn req(&self, key: &str) -> Result<Child<'a>, RigError> {
+        self.opt(key)?.ok_or_else(|| RigError::Missing {
+            field: join(self.path, key),
+        })
+    }
+
+    /// The entries of a mapping, in file order, keys as strings.
+    pub fn entries(&self) -> Result<Vec<(String, Child<'a>)>, RigError> {
+        let map = self
+            .value
+            .as_mapping()
+            .ok_or_else(|| self.wrong("a mapping"))?;
+        map.iter()
+            .map(|(k, v)| {
+                let key = k
+                    .as_str()
+                    .ok_or_else(|| RigError::Invalid {
+                        field: self.path.to_string(),
+                        problem: "has a key that is not a string".into(),
+                    })?
+                    .to_string();
+                let path = join(self.path, &key);
+                Ok((key, Child { path, value: v }))
+            })
+            .collect()
+    }
+
+    pub fn is_mapping(&self) -> bool {
+        self.value.is_mapping()
+    }
+
+    pub fn f64(&self) -> Result<f64, RigError> {
+        let x = self.value.as_f64().ok_or_else(|| self.wrong("a number"))?;
+        if !x.is_finite() {
+            return Err(RigError::Invalid {
+                field: self.path.to_string(),
+                problem: format!("must be finite, found {x}"),
+            });
+        }
+        Ok(x)
+    }
+
+    pub fn positive(&self) -> Result<f64, RigError> {
+        let x = self.f64()?;
+        if x <= 0.0 {
+            return Err(RigError::Invalid {
+                field: self.path.to_string(),
+                problem: format!("must be positive, found {x}"),
+            });
+        }
+        Ok(x)
+    }
+
+    pub fn non_negative(&self) -> Result<f64, RigError> {
+        let x = self.f64()?;
+        if x < 0.0 {
+            return Err(RigError::Invalid {
+                field: self.path.to_string(),
+                problem: format!("must not be negative, found {x}"),
+            });
+        }
+        Ok(x)
+    }
+
+    pub fn usize(&self) -> Result<usize, RigError> {
+        let n = self
+            .value
+            .as_u64()
+            .ok_or_else(|| self.wrong("a whole number ≥ 0"))?;
+        usize::try_from(n).map_err(|_| self.wrong("a smaller whole number"))
+    }
+
+    pub fn str(&self) -> Result<&'a str, RigError> {
+        self.value.as_str().ok_or_else(|| self.wrong("a string"))
+    }
+
+    /// A list of exactly `n` finite numbers.
+    pub fn numbers(&self, n: usize) -> Result<Vec<f64>, RigError> {
+        let expected = format!("a list of {n} numbers");
+        let seq = self
+            .value
+            .as_sequence()
+            .ok_or_else(|| self.wrong(&expected))?;
+        if seq.len() != n {
+            return Err(RigError::Invalid {
+                field: self.path.to_string(),
+                problem: format!("must have {n} numbers, found {}", seq.len()),
+            });
+        }
+        seq.iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let path = format!("{}[{i}]", self.path);
+                Node {
+                    path: &path,
+                    value: v,
+                }
+                .f64()
+            })
+            .collect()
+    }
+
+    pub fn vec3(&self) -> Result<Vec3, RigError> {
+        let v = self.numbers(3)?;
+        Ok(Vec3::new(v[0], v[1], v[2]))
+    }
+
+    /// A `[min, max]` pair with min < max.
+    pub fn range(&self) -> Result<[f64; 2], RigError> {
+        let v = self.numbers(2)?;
+        if v[0] >= v[1] {
+            return Err(RigError::Invalid {
+                field: self.path.to_string(),
+                problem: format!(
+                    "must be [min, max] with min < max, found [{}, {}]",
+                    v[0], v[1]
+                ),
+            });
+        }
+        Ok([v[0], v[1]])
+    }
+}

@@ -1,0 +1,13 @@
+//! The settle loop: RK4, the prescribed-motion tables, the time factor f_T and the simulator
+//! that ties them together (MODEL.md §5-§7). Steps a model; does no I/O and reads no clock.
+
+pub mod rk4;
+pub mod schedule;
+pub mod simulator;
+pub mod time_factor;
+
+pub use schedule::{Command, CommandError, Knot, Schedule};
+pub use simulator::{
+    find_preset, Equilibrium, Outcome, SettleReport, SimError, Simulator, Transient, Unreachable,
+};
+pub use time_factor::{Phase, TimeFactor};

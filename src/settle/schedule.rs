@@ -1,0 +1,218 @@
+//! Commands and the prescribed-motion tables they become (MODEL.md §5): hoist and drag payout
+//! and boom azimuth as functions of time, linearly interpolated.
+
+use crate::rig::{Limits, Payload};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// What an operator asks for: commanded lengths from the drums (m) and the boom azimuth (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    pub hoist_length_m: f64,
+    pub drag_length_m: f64,
+    pub boom_azimuth_rad: f64,
+    /// A payload for this command; `None` keeps the current one.
+    #[serde(default)]
+    pub payload: Option<Payload>,
+}
+
+/// A command the rig cannot take, naming the value and the limit.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{field} = {value}: {problem}")]
+pub struct CommandError {
+    pub field: &'static str,
+    pub value: f64,
+    pub problem: String,
+}
+
+fn check(field: &'static str, value: f64, range: [f64; 2], unit: &str) -> Result<(), CommandError> {
+    let problem = if value.is_nan() {
+        "is not a number (NaN); send a finite value".to_string()
+    } else if value.is_infinite() {
+        "is infinite; send a finite value".to_string()
+    } else if value < 0.0 && unit == "m" {
+        format!(
+            "a length cannot be negative; the rig accepts [{}, {}] {unit}",
+            range[0], range[1]
+        )
+    } else if value < range[0] || value > range[1] {
+        format!(
+            "is outside what the rig can reach: [{}, {}] {unit} (limits in the rig file)",
+            range[0], range[1]
+        )
+    } else {
+        return Ok(());
+    };
+    Err(CommandError {
+        field,
+        value,
+        problem,
+    })
+}
+
+impl Command {
+    /// Check every field against the rig's limits.
+    pub fn validate(&self, limits: &Limits) -> Result<(), CommandError> {
+        check(
+            "hoist_length",
+            self.hoist_length_m,
+            limits.hoist_length_m,
+            "m",
+        )?;
+        check("drag_length", self.drag_length_m, limits.drag_length_m, "m")?;
+        check(
+            "boom_azimuth",
+            self.boom_azimuth_rad,
+            limits.boom_azimuth_rad,
+            "rad",
+        )?;
+        if let Some(p) = &self.payload {
+            check(
+                "payload_mass",
+                p.mass_kg,
+                [0.0, limits.max_payload_kg],
+                "kg",
+            )?;
+            for (i, c) in p.cg_m.iter().enumerate() {
+                let field = ["payload_cg.x", "payload_cg.y", "payload_cg.z"][i];
+                if !c.is_finite() || c.abs() > 10.0 {
+                    return Err(CommandError {
+                        field,
+                        value: *c,
+                        problem: "must be finite and within 10 m of the bucket reference point"
+                            .into(),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One row of the table: commanded hoist and drag lengths (m) and azimuth (rad) at time `t_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Knot {
+    pub t_s: f64,
+    pub hoist_m: f64,
+    pub drag_m: f64,
+    pub azimuth_rad: f64,
+}
+
+/// Values and rates at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub knot: Knot,
+    pub hoist_rate: f64,
+    pub drag_rate: f64,
+    pub azimuth_rate: f64,
+}
+
+/// A time table, linearly interpolated, held constant after its last row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Schedule {
+    pub knots: Vec<Knot>,
+}
+
+impl Schedule {
+    /// Hold one setting forever.
+    pub fn hold(k: Knot) -> Schedule {
+        Schedule { knots: vec![k] }
+    }
+
+    /// Move from `from` (at `from.t_s`) to the target at the reel and swing speeds, all three
+    /// arriving together, then hold.
+    pub fn ramp(from: Knot, to: &Command, reel_speed_m_s: f64, swing_speed_rad_s: f64) -> Schedule {
+        let dur = ((to.hoist_length_m - from.hoist_m).abs() / reel_speed_m_s)
+            .max((to.drag_length_m - from.drag_m).abs() / reel_speed_m_s)
+            .max((to.boom_azimuth_rad - from.azimuth_rad).abs() / swing_speed_rad_s);
+        let end = Knot {
+            t_s: from.t_s + dur,
+            hoist_m: to.hoist_length_m,
+            drag_m: to.drag_length_m,
+            azimuth_rad: to.boom_azimuth_rad,
+        };
+        if dur <= 0.0 {
+            return Schedule::hold(end);
+        }
+        Schedule {
+            knots: vec![from, end],
+        }
+    }
+
+    /// Time at which the last move ends (s).
+    pub fn end_s(&self) -> f64 {
+        self.knots.last().map(|k| k.t_s).unwrap_or(0.0)
+    }
+
+    /// Whether the ropes are moving at time `t`.
+    pub fn moving(&self, t: f64) -> bool {
+        t < self.end_s()
+    }
+
+    /// Interpolated values and rates at `t`.
+    pub fn at(&self, t: f64) -> Sample {
+        let first = self.knots[0];
+        if t <= first.t_s || self.knots.len() == 1 {
+            return Sample {
+                knot: Knot { t_s: t, ..first },
+                hoist_rate: 0.0,
+                drag_rate: 0.0,
+                azimuth_rate: 0.0,
+            };
+        }
+        for w in self.knots.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if t < b.t_s {
+                let dt = b.t_s - a.t_s;
+                let s = (t - a.t_s) / dt;
+                return Sample {
+                    knot: Knot {
+                        t_s: t,
+                        hoist_m: a.hoist_m + s * (b.hoist_m - a.hoist_m),
+                        drag_m: a.drag_m + s * (b.drag_m - a.drag_m),
+                        azimuth_rad: a.azimuth_rad + s * (b.azimuth_rad - a.azimuth_rad),
+                    },
+                    hoist_rate: (b.hoist_m - a.hoist_m) / dt,
+                    drag_rate: (b.drag_m - a.drag_m) / dt,
+                    azimuth_rate: (b.azimuth_rad - a.azimuth_rad) / dt,
+                };
+            }
+        }
+        let last = self.knots[self.knots.len() - 1];
+        Sample {
+            knot: Knot { t_s: t, ..last },
+            hoist_rate: 0.0,
+            drag_rate: 0.0,
+            azimuth_rate: 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ramp_interpolates_and_holds() {
+        let from = Knot {
+            t_s: 2.0,
+            hoist_m: 8.0,
+            drag_m: 4.6,
+            azimuth_rad: 0.0,
+        };
+        let to = Command {
+            hoist_length_m: 8.0,
+            drag_length_m: 4.6 - 0.1524,
+            boom_azimuth_rad: 0.0,
+            payload: None,
+        };
+        let s = Schedule::ramp(from, &to, 0.1524, 0.2);
+        assert!((s.end_s() - 3.0).abs() < 1e-12);
+        let mid = s.at(2.5);
+        assert!((mid.knot.drag_m - (4.6 - 0.0762)).abs() < 1e-12);
+        assert!((mid.drag_rate + 0.1524).abs() < 1e-12);
+        assert!(s.moving(2.9) && !s.moving(3.0));
+        assert_eq!(s.at(10.0).drag_rate, 0.0);
+        assert!((s.at(10.0).knot.drag_m - to.drag_length_m).abs() < 1e-15);
+    }
+}

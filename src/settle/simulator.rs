@@ -1,0 +1,496 @@
+//! The simulator the command line, the node and the tools share: it holds the rig's state,
+//! takes a new command at any time (also mid-settle), steps, reports its transient, and settles
+//! warm-started from wherever it is. It reads no clock: wall time is the caller's business.
+
+use super::rk4::Rk4;
+use super::schedule::{Command, CommandError, Knot, Schedule};
+use super::time_factor::{Phase, TimeFactor};
+use crate::model::initial::slack_state;
+use crate::model::{stable_time_step, Drive, Motion, Pose, Scratch, System, TimeStep};
+use crate::rig::{ArtificialPreset, Payload, RigSpec};
+use serde::Serialize;
+
+/// How a settle ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// At rest by the criterion of MODEL.md §7, with f_T = 0.
+    Rest,
+    /// Not at rest within the rig's `settle.max_time`.
+    Timeout,
+    /// The state became non-finite; it was rolled back to the last good state.
+    Diverged,
+    /// Still settling (a report of a settle in progress).
+    InProgress,
+}
+
+/// How the settle went.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettleReport {
+    pub converged: bool,
+    pub outcome: Outcome,
+    /// Simulated time since the command (s).
+    pub simulated_time_s: f64,
+    /// Simulated time from the end of the rope move to the accepted rest (s).
+    pub time_to_rest_after_move_s: Option<f64>,
+    /// RK4 steps since the command.
+    pub steps: u64,
+    pub time_step: TimeStep,
+    /// Name of the artificial-load preset.
+    pub preset: String,
+    /// Largest speed, angular rate and force residual of the final state.
+    pub motion: Motion,
+    /// Wall time (s), filled in by the caller that measured it (the core reads no clock).
+    pub wall_time_s: f64,
+}
+
+/// A state the rig should not be left in, found after the settle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unreachable {
+    pub reason: String,
+}
+
+/// The answer to a command: what it was, where everything is, how the settle went.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Equilibrium {
+    pub command: Command,
+    pub payload: Payload,
+    pub pose: Pose,
+    pub report: SettleReport,
+    /// Set when the settled state is one the rig cannot really take (bucket below ground,
+    /// slack hoist): the command is to be refused.
+    pub unreachable: Option<Unreachable>,
+}
+
+/// A light snapshot while settling, for `~/transient` and time histories.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Transient {
+    pub time_s: f64,
+    pub f_t: f64,
+    pub phase: Phase,
+    pub hoist_length_m: f64,
+    pub drag_length_m: f64,
+    pub boom_azimuth_rad: f64,
+    /// Bucket CG and reference point (world, m).
+    pub bucket_cg_m: [f64; 3],
+    pub bucket_reference_m: [f64; 3],
+    pub bucket_quaternion_wxyz: [f64; 4],
+    pub carry_angle_rad: f64,
+    pub motion: Motion,
+}
+
+/// What went wrong in building or commanding a simulator.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("bad command: {0}")]
+    Command(#[from] CommandError),
+    #[error("no artificial-load preset named `{0}` in the rig (known: {1})")]
+    UnknownPreset(String, String),
+}
+
+/// Steps between non-finite checks and rollback snapshots.
+const GUARD_EVERY: u64 = 200;
+
+/// The settle engine.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    pub rig: RigSpec,
+    pub sys: System,
+    preset: ArtificialPreset,
+    y: Vec<f64>,
+    good: Vec<f64>,
+    t_s: f64,
+    schedule: Schedule,
+    ctl: TimeFactor,
+    rk: Rk4,
+    sc: Scratch,
+    sc_stage: Scratch,
+    step: TimeStep,
+    command: Command,
+    command_t_s: f64,
+    steps: u64,
+    motion: Motion,
+    diverged: bool,
+}
+
+fn knot(t_s: f64, c: &Command) -> Knot {
+    Knot {
+        t_s,
+        hoist_m: c.hoist_length_m,
+        drag_m: c.drag_length_m,
+        azimuth_rad: c.boom_azimuth_rad,
+    }
+}
+
+/// Find a preset by name, or the rig's default.
+pub fn find_preset(rig: &RigSpec, name: Option<&str>) -> Result<ArtificialPreset, SimError> {
+    match name {
+        None => Ok(rig.presets[rig.default_preset].clone()),
+        Some("none") => Ok(ArtificialPreset::none(rig.ropes.len(), rig.bodies.len())),
+        Some(n) => rig.preset(n).cloned().ok_or_else(|| {
+            let mut known: Vec<&str> = rig.presets.iter().map(|p| p.name.as_str()).collect();
+            known.push("none");
+            SimError::UnknownPreset(n.to_string(), known.join(", "))
+        }),
+    }
+}
+
+impl Simulator {
+    /// A simulator cold-started at `initial`: every rope slightly slack, everything at rest.
+    pub fn new(
+        rig: RigSpec,
+        preset: ArtificialPreset,
+        initial: &Command,
+    ) -> Result<Simulator, SimError> {
+        initial.validate(&rig.limits)?;
+        let mut sys = System::new(&rig, Some(&preset));
+        if let Some(p) = &initial.payload {
+            sys.set_payload(p, &rig);
+        }
+        let schedule = Schedule::hold(knot(0.0, initial));
+        let mut sim = Simulator {
+            sc: sys.scratch(),
+            sc_stage: sys.scratch(),
+            rk: Rk4::new(sys.n_states),
+            y: vec![],
+            good: vec![],
+            t_s: 0.0,
+            ctl: TimeFactor::new(&preset),
+            step: TimeStep {
+                dt_s: 0.0,
+                omega_max_rad_s: 0.0,
+                limited_by: String::new(),
+            },
+            command: *initial,
+            command_t_s: 0.0,
+            steps: 0,
+            motion: Motion::default(),
+            diverged: false,
+            schedule,
+            preset,
+            sys,
+            rig,
+        };
+        let drive = sim.drive(0.0, 0.0);
+        sim.y = slack_state(&sim.sys, &drive);
+        sim.good = sim.y.clone();
+        sim.step = stable_time_step(&sim.sys, &drive, &sim.y, sim.rig.settle.time_step_safety);
+        Ok(sim)
+    }
+
+    /// The reference rig, cold-started at `initial`, with the named preset (`None`: default).
+    pub fn with_preset_name(
+        rig: RigSpec,
+        preset: Option<&str>,
+        initial: &Command,
+    ) -> Result<Simulator, SimError> {
+        let p = find_preset(&rig, preset)?;
+        Simulator::new(rig, p, initial)
+    }
+
+    /// The prescribed inputs at time `t` with time factor `f_t`.
+    fn drive(&self, t: f64, f_t: f64) -> Drive {
+        let s = self.schedule.at(t);
+        Drive {
+            hoist_free_m: s.knot.hoist_m - self.sys.hoist_reel_offset_m,
+            hoist_rate_m_s: s.hoist_rate,
+            drag_free_m: s.knot.drag_m - self.sys.drag_reel_offset_m,
+            drag_rate_m_s: s.drag_rate,
+            azimuth_rad: s.knot.azimuth_rad,
+            azimuth_rate_rad_s: s.azimuth_rate,
+            f_t,
+        }
+    }
+
+    /// Take a new command now, from the current state: reel at the rig's speeds, then settle.
+    pub fn command(&mut self, cmd: &Command) -> Result<(), CommandError> {
+        cmd.validate(&self.rig.limits)?;
+        if let Some(p) = &cmd.payload {
+            self.sys.set_payload(p, &self.rig);
+        }
+        let now = self.schedule.at(self.t_s).knot;
+        self.schedule = Schedule::ramp(
+            Knot {
+                t_s: self.t_s,
+                ..now
+            },
+            cmd,
+            self.rig.settle.reel_speed_m_s,
+            self.rig.settle.swing_speed_rad_s,
+        );
+        self.begin(cmd);
+        Ok(())
+    }
+
+    /// Follow a prescribed table instead (the paper's manoeuvre); times relative to now.
+    pub fn follow(&mut self, knots: &[Knot]) -> Result<(), CommandError> {
+        let mut ks: Vec<Knot> = knots.to_vec();
+        for k in ks.iter_mut() {
+            let c = Command {
+                hoist_length_m: k.hoist_m,
+                drag_length_m: k.drag_m,
+                boom_azimuth_rad: k.azimuth_rad,
+                payload: None,
+            };
+            c.validate(&self.rig.limits)?;
+            k.t_s += self.t_s;
+        }
+        let Some(last) = ks.last().copied() else {
+            return Ok(());
+        };
+        self.schedule = Schedule { knots: ks };
+        self.begin(&Command {
+            hoist_length_m: last.hoist_m,
+            drag_length_m: last.drag_m,
+            boom_azimuth_rad: last.azimuth_rad,
+            payload: None,
+        });
+        Ok(())
+    }
+
+    fn begin(&mut self, cmd: &Command) {
+        self.command = *cmd;
+        self.command_t_s = self.t_s;
+        self.steps = 0;
+        self.diverged = false;
+        self.ctl.restart();
+        // The step must resolve the stiffest element over the whole move: check both ends.
+        let a = stable_time_step(
+            &self.sys,
+            &self.drive(self.t_s, 0.0),
+            &self.y,
+            self.rig.settle.time_step_safety,
+        );
+        let end = self.schedule.end_s();
+        let b = stable_time_step(
+            &self.sys,
+            &self.drive(end, 0.0),
+            &self.y,
+            self.rig.settle.time_step_safety,
+        );
+        self.step = if a.dt_s <= b.dt_s { a } else { b };
+    }
+
+    /// One RK4 step. Returns false once the settle has ended (rest, timeout or divergence).
+    pub fn step(&mut self) -> bool {
+        if self.done() {
+            return false;
+        }
+        let dt = self.step.dt_s;
+        let t = self.t_s;
+        let f_t = self.ctl.f_t;
+        let d0 = self.drive(t, f_t);
+        let d1 = self.drive(t + 0.5 * dt, f_t);
+        let d2 = self.drive(t + dt, f_t);
+        // The motion is that of the state at t, judged from the first stage's real loads.
+        self.motion = self.rk.step(
+            &self.sys,
+            [&d0, &d1, &d2],
+            dt,
+            &mut self.y,
+            &mut self.sc,
+            &mut self.sc_stage,
+        );
+        self.t_s += dt;
+        self.steps += 1;
+        if self.steps % GUARD_EVERY == 0 {
+            if System::is_finite(&self.y) {
+                self.good.copy_from_slice(&self.y);
+            } else {
+                self.y.copy_from_slice(&self.good);
+                self.diverged = true;
+                return false;
+            }
+        }
+        let moving = self.schedule.moving(self.t_s);
+        self.ctl
+            .update(self.t_s, moving, &self.motion, &self.rig.settle);
+        !self.done()
+    }
+
+    /// Whether this settle has ended.
+    pub fn done(&self) -> bool {
+        self.diverged || self.ctl.at_rest() || self.elapsed() > self.rig.settle.max_time_s
+    }
+
+    /// Simulated time since the last command (s).
+    pub fn elapsed(&self) -> f64 {
+        self.t_s - self.command_t_s
+    }
+
+    /// Step until rest, timeout or divergence.
+    pub fn settle(&mut self) -> SettleReport {
+        while self.step() {}
+        self.report()
+    }
+
+    /// Step for `seconds` of simulated time (or until the settle ends).
+    pub fn run_for(&mut self, seconds: f64) -> bool {
+        let end = self.t_s + seconds;
+        while self.t_s < end {
+            if !self.step() {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The settle report so far.
+    pub fn report(&self) -> SettleReport {
+        let outcome = if self.diverged {
+            Outcome::Diverged
+        } else if self.ctl.at_rest() {
+            Outcome::Rest
+        } else if self.elapsed() > self.rig.settle.max_time_s {
+            Outcome::Timeout
+        } else {
+            Outcome::InProgress
+        };
+        let rest_t = match self.ctl.phase {
+            Phase::Rest { t_s } => Some(t_s - self.schedule.end_s().max(self.command_t_s)),
+            _ => None,
+        };
+        SettleReport {
+            converged: outcome == Outcome::Rest,
+            outcome,
+            simulated_time_s: self.elapsed(),
+            time_to_rest_after_move_s: rest_t,
+            steps: self.steps,
+            time_step: self.step.clone(),
+            preset: self.preset.name.clone(),
+            motion: self.motion,
+            wall_time_s: 0.0,
+        }
+    }
+
+    /// The current pose (runs the force model once).
+    pub fn pose(&mut self) -> Pose {
+        let d = self.drive(self.t_s, 0.0);
+        self.sys.pose(&d, &self.y, &mut self.sc_stage)
+    }
+
+    /// The equilibrium answer for the current command (call after `settle`).
+    pub fn equilibrium(&mut self) -> Equilibrium {
+        let pose = self.pose();
+        let unreachable = self.check_reachable(&pose);
+        Equilibrium {
+            command: self.command,
+            payload: self.sys.payload,
+            pose,
+            report: self.report(),
+            unreachable,
+        }
+    }
+
+    fn check_reachable(&self, pose: &Pose) -> Option<Unreachable> {
+        let lim = &self.rig.limits;
+        let bucket = &self.rig.bodies[self.rig.bucket];
+        let low = bucket
+            .points
+            .iter()
+            .map(|p| {
+                let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    pose.bucket.quaternion_wxyz[0],
+                    pose.bucket.quaternion_wxyz[1],
+                    pose.bucket.quaternion_wxyz[2],
+                    pose.bucket.quaternion_wxyz[3],
+                ));
+                pose.bucket.reference_point_m[2] + (r * p.position_m).z
+            })
+            .fold(pose.bucket.cg_m[2], f64::min);
+        if low < lim.ground_z_m {
+            return Some(Unreachable {
+                reason: format!(
+                    "the bucket would settle below the ground (lowest point z = {low:.3} m < {} m): shorten the hoist or drag rope",
+                    lim.ground_z_m
+                ),
+            });
+        }
+        let hoist = self
+            .rig
+            .ropes
+            .iter()
+            .position(|r| {
+                r.length
+                    == crate::rig::RopeLength::Reeled {
+                        reel: crate::rig::Reel::Hoist,
+                    }
+            })
+            .and_then(|i| pose.segments.get(i));
+        if let Some(h) = hoist {
+            let min = lim.min_hoist_tension_fraction * pose.balance.total_weight_n;
+            if h.tension_max_n < min {
+                return Some(Unreachable {
+                    reason: format!(
+                        "the hoist rope would be slack (largest tension {:.3} N < {:.3} N): the drag rope carries the bucket; shorten the hoist rope",
+                        h.tension_max_n, min
+                    ),
+                });
+            }
+        }
+        None
+    }
+
+    /// A light snapshot of the current state.
+    pub fn transient(&self) -> Transient {
+        let k = self.schedule.at(self.t_s).knot;
+        let b = self.sys.body_pose(&self.y, self.sys.bucket, k.azimuth_rad);
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            b.quaternion_wxyz[0],
+            b.quaternion_wxyz[1],
+            b.quaternion_wxyz[2],
+            b.quaternion_wxyz[3],
+        ));
+        Transient {
+            time_s: self.t_s,
+            f_t: self.ctl.f_t,
+            phase: self.ctl.phase,
+            hoist_length_m: k.hoist_m,
+            drag_length_m: k.drag_m,
+            boom_azimuth_rad: k.azimuth_rad,
+            bucket_cg_m: b.cg_m,
+            bucket_reference_m: b.reference_point_m,
+            bucket_quaternion_wxyz: b.quaternion_wxyz,
+            carry_angle_rad: crate::model::report::carry_angle(
+                &q.to_rotation_matrix().into_inner(),
+            ),
+            motion: self.motion,
+        }
+    }
+
+    /// Simulated time (s).
+    pub fn time_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// The current command.
+    pub fn current_command(&self) -> Command {
+        self.command
+    }
+
+    /// The raw state vector (for the static solver and tests).
+    pub fn state(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Replace the state (for tests and warm starts from a static solve).
+    pub fn set_state(&mut self, y: &[f64]) {
+        self.y.copy_from_slice(y);
+        self.good.copy_from_slice(y);
+    }
+
+    /// The drive (prescribed inputs, f_T = 0) at the current time.
+    pub fn current_drive(&self) -> Drive {
+        self.drive(self.t_s, 0.0)
+    }
+
+    /// The current f_T phase.
+    pub fn phase(&self) -> Phase {
+        self.ctl.phase
+    }
+
+    /// The preset in use.
+    pub fn preset(&self) -> &ArtificialPreset {
+        &self.preset
+    }
+}

@@ -1,0 +1,178 @@
+//! The artificial-load time factor f_T (MODEL.md §6, paper Figure 5) and the rest check (§7).
+//!
+//! f_T sits at the preset's `while_moving` value while the ropes reel, rises smoothly to 1 once
+//! they hold, stays at 1 until the state is quiet, falls smoothly to 0, and only then is the
+//! state checked for rest. If it is not at rest within a while, f_T is raised again.
+
+use crate::model::Motion;
+use crate::rig::{ArtificialPreset, SettleSpec};
+use serde::Serialize;
+
+/// Where the settle is.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "phase")]
+pub enum Phase {
+    /// The ropes are reeling.
+    Moving,
+    RampUp {
+        t0_s: f64,
+        from: f64,
+    },
+    Damping {
+        t0_s: f64,
+    },
+    RampDown {
+        t0_s: f64,
+    },
+    /// f_T = 0, checking rest since `t0_s`.
+    Check {
+        t0_s: f64,
+    },
+    /// At rest: accepted at `t_s`.
+    Rest {
+        t_s: f64,
+    },
+}
+
+/// Longest time f_T stays at 1 waiting for quiet before it is lowered anyway (s).
+pub const MAX_DAMPING_S: f64 = 4.0;
+/// Longest time the check may run with f_T = 0 before f_T is raised again (s).
+pub const MAX_CHECK_S: f64 = 1.0;
+
+/// The f_T controller.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeFactor {
+    pub phase: Phase,
+    pub f_t: f64,
+    quiet_since_s: Option<f64>,
+    ramp_up_s: f64,
+    ramp_down_s: f64,
+    while_moving: f64,
+    /// Whether the preset applies any artificial load at all.
+    active: bool,
+}
+
+/// C¹ smooth step from 0 to 1 over x ∈ [0, 1].
+fn smooth(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+impl TimeFactor {
+    pub fn new(preset: &ArtificialPreset) -> TimeFactor {
+        let active =
+            preset.ropes.iter().chain(&preset.bodies).any(|m| {
+                m.force != crate::rig::LoadLaw::NONE || m.moment != crate::rig::LoadLaw::NONE
+            });
+        TimeFactor {
+            phase: Phase::Moving,
+            f_t: if active { preset.while_moving } else { 0.0 },
+            quiet_since_s: None,
+            ramp_up_s: preset.ramp_up_s,
+            ramp_down_s: preset.ramp_down_s,
+            while_moving: preset.while_moving,
+            active,
+        }
+    }
+
+    /// Restart for a new command.
+    pub fn restart(&mut self) {
+        self.phase = Phase::Moving;
+        self.quiet_since_s = None;
+    }
+
+    /// Whether `m` meets the rest tolerances, scaled by `k`.
+    fn quiet(m: &Motion, spec: &SettleSpec, k: f64) -> bool {
+        m.max_speed_m_s < k * spec.rest_speed_m_s
+            && m.max_angular_rate_rad_s < k * spec.rest_angular_rate_rad_s
+            && m.force_residual < k * spec.rest_force_residual
+    }
+
+    /// Update with the state at time `t` (its motion) and return f_T for the next step.
+    pub fn update(&mut self, t: f64, moving: bool, m: &Motion, spec: &SettleSpec) -> f64 {
+        if moving {
+            self.phase = Phase::Moving;
+            self.quiet_since_s = None;
+            self.f_t = if self.active { self.while_moving } else { 0.0 };
+            return self.f_t;
+        }
+        loop {
+            let next = match self.phase {
+                Phase::Moving if self.active => Phase::RampUp {
+                    t0_s: t,
+                    from: self.while_moving,
+                },
+                Phase::Moving => Phase::Check { t0_s: t },
+                Phase::RampUp { t0_s, from } => {
+                    let x = if self.ramp_up_s > 0.0 {
+                        (t - t0_s) / self.ramp_up_s
+                    } else {
+                        1.0
+                    };
+                    self.f_t = from + (1.0 - from) * smooth(x);
+                    if x < 1.0 {
+                        return self.f_t;
+                    }
+                    Phase::Damping { t0_s: t }
+                }
+                Phase::Damping { t0_s } => {
+                    self.f_t = 1.0;
+                    if !Self::quiet(m, spec, 0.5) && t - t0_s < MAX_DAMPING_S {
+                        return self.f_t;
+                    }
+                    Phase::RampDown { t0_s: t }
+                }
+                Phase::RampDown { t0_s } => {
+                    let x = if self.ramp_down_s > 0.0 {
+                        (t - t0_s) / self.ramp_down_s
+                    } else {
+                        1.0
+                    };
+                    self.f_t = 1.0 - smooth(x);
+                    if x < 1.0 {
+                        return self.f_t;
+                    }
+                    self.f_t = 0.0;
+                    self.quiet_since_s = None;
+                    Phase::Check { t0_s: t }
+                }
+                Phase::Check { t0_s } => {
+                    self.f_t = 0.0;
+                    if Self::quiet(m, spec, 1.0) {
+                        let since = *self.quiet_since_s.get_or_insert(t);
+                        if t - since >= spec.rest_hold_s {
+                            Phase::Rest { t_s: t }
+                        } else {
+                            return 0.0;
+                        }
+                    } else {
+                        self.quiet_since_s = None;
+                        if self.active && t - t0_s > MAX_CHECK_S {
+                            Phase::RampUp { t0_s: t, from: 0.0 }
+                        } else {
+                            return 0.0;
+                        }
+                    }
+                }
+                Phase::Rest { .. } => {
+                    self.f_t = 0.0;
+                    if !Self::quiet(m, spec, 1.0) {
+                        self.quiet_since_s = None;
+                        Phase::Check { t0_s: t }
+                    } else {
+                        return 0.0;
+                    }
+                }
+            };
+            self.phase = next;
+            if let Phase::Rest { .. } = next {
+                return 0.0;
+            }
+        }
+    }
+
+    /// Whether the state has been accepted as at rest.
+    pub fn at_rest(&self) -> bool {
+        matches!(self.phase, Phase::Rest { .. })
+    }
+}
