@@ -100,6 +100,12 @@ fn bag_files(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
+/// Says a test was skipped on the real stderr, past the test harness's capture.
+fn loud_skip(why: &str) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "\n!!!!!!!! SKIPPED {why} !!!!!!!!\n");
+}
+
 fn wait_until(timeout: Duration, mut done: impl FnMut() -> bool) -> bool {
     let start = Instant::now();
     while start.elapsed() < timeout {
@@ -717,7 +723,7 @@ impl Drop for TinyTmpfs {
 #[test]
 fn dev_full_is_reported_as_a_full_disk() {
     if !Path::new("/dev/full").exists() {
-        eprintln!("SKIPPED dev_full_is_reported_as_a_full_disk: no /dev/full on this system");
+        loud_skip("dev_full_is_reported_as_a_full_disk: no /dev/full on this system");
         return;
     }
     let options = BagWriteOptions {
@@ -741,7 +747,9 @@ fn a_full_disk_is_reported_and_every_flushed_message_survives() {
             if std::env::var_os("CI").is_some() {
                 panic!("{msg}");
             }
-            eprintln!("SKIPPED a_full_disk_is_reported_and_every_flushed_message_survives: {msg}");
+            loud_skip(&format!(
+                "a_full_disk_is_reported_and_every_flushed_message_survives: {msg}"
+            ));
             return;
         }
     };

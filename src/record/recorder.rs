@@ -461,7 +461,11 @@ impl Worker {
                 self.write_message(message);
                 false
             }
-            Command::Wake => false,
+            Command::Wake => {
+                // Metadata set before the messages that follow it in the queue goes first.
+                self.apply_metadata();
+                false
+            }
             Command::Finish => true,
         }
     }
