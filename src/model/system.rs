@@ -339,8 +339,11 @@ impl System {
 
     /// Put a payload in the bucket (bucket-frame reference coordinates).
     pub fn set_payload(&mut self, payload: &Payload, rig: &RigSpec) {
-        self.payload = *payload;
-        self.payload_rel = payload.cg_m - rig.bodies[self.bucket].cg_m;
+        // A rig of ropes alone (a test of the catenary) has no bucket to carry a payload.
+        if let Some(bucket) = rig.bodies.get(self.bucket) {
+            self.payload = *payload;
+            self.payload_rel = payload.cg_m - bucket.cg_m;
+        }
     }
 
     /// Position and velocity of a machine point at the drive's azimuth (world).

@@ -91,7 +91,8 @@ pub enum SimError {
 /// Steps between non-finite checks and rollback snapshots.
 const GUARD_EVERY: u64 = 200;
 
-/// The settle engine.
+/// The settle engine. `pose`, `equilibrium` and `transient` need a rig with a bucket; stepping
+/// and settling work for any rig (a rope between two machine points, say).
 #[derive(Debug, Clone)]
 pub struct Simulator {
     pub rig: RigSpec,
