@@ -189,9 +189,19 @@ impl Drop for Peer {
 }
 
 fn context(domain: u16) -> Context {
+    context_with(domain, "")
+}
+
+/// A context as `ROS_DOMAIN_ID=domain ROS_AUTOMATIC_DISCOVERY_RANGE=range` would give.
+fn context_with(domain: u16, range: &str) -> Context {
     let d = domain.to_string();
-    let env = RosEnvironment::from_vars(|k| (k == "ROS_DOMAIN_ID").then(|| d.clone()))
-        .expect("environment");
+    let range = range.to_owned();
+    let env = RosEnvironment::from_vars(|k| match k {
+        "ROS_DOMAIN_ID" => Some(d.clone()),
+        "ROS_AUTOMATIC_DISCOVERY_RANGE" => Some(range.clone()),
+        _ => None,
+    })
+    .expect("environment");
     env.create_context().expect("DDS context")
 }
 
@@ -237,7 +247,8 @@ async fn ros2_client_publishes_cyclone_subscribes() {
     }
     let domain = 21;
     let mut peer = Peer::start(domain, &["sub", &dds_topic_name(DRAG_CMD), "3", "15"]);
-    let ctx = context(domain);
+    // LOCALHOST (RustDDS limited to 127.0.0.1) must still reach a peer on this host.
+    let ctx = context_with(domain, "LOCALHOST");
     let mut node = node(&ctx, "smoke_pub");
     let topic = node
         .create_topic(
