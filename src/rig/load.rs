@@ -343,18 +343,13 @@ fn parse_ropes(
                 };
                 let split_child = n.req("particles_split")?;
                 let split = split_child.node().numbers(2)?;
-                let a = split[0] as usize;
-                let b = split[1] as usize;
-                if split[0] < 1.0
-                    || split[1] < 1.0
-                    || split[0].fract() != 0.0
-                    || split[1].fract() != 0.0
-                    || a + b != particles
-                {
+                // Checked as floats: a side of 1e300 must be refused, not cast and overflowed.
+                let whole = |x: f64| x >= 1.0 && x.fract() == 0.0 && x <= particles as f64;
+                if !whole(split[0]) || !whole(split[1]) || split[0] + split[1] != particles as f64 {
                     return Err(RigError::Invalid {
                         field: split_child.path.clone(),
                         problem: format!(
-                            "must be two whole numbers ≥ 1 adding up to particles ({particles}), found [{}, {}]",
+                            "must be two whole numbers ≥ 1 adding up to particles ({particles}), found [{:?}, {:?}]",
                             split[0], split[1]
                         ),
                     });
@@ -368,7 +363,7 @@ fn parse_ropes(
                 Some(SheaveSpec {
                     body,
                     point,
-                    particles_split: [a, b],
+                    particles_split: [split[0] as usize, split[1] as usize],
                 })
             }
             None => None,
