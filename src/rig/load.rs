@@ -9,6 +9,12 @@ use serde_yaml_ng::Value;
 /// The schema tag every rig file must carry.
 pub const SCHEMA: &str = "dragline-rig/1";
 
+/// Most particles one rope segment may have. Each particle is 6 states, and the stable RK4
+/// step shrinks as 1/(n+1) (element stiffness grows and bead mass falls with n), so the work of a
+/// settle grows as n²: 1000 is far beyond any useful discretisation, and it keeps a typo such as
+/// `particles: 4000000000` from reaching the model as a request for ~190 GB of state.
+const MAX_PARTICLES: usize = 1000;
+
 /// The reference 1/16-scale rig, embedded in the binary.
 pub const REFERENCE_RIG_YAML: &str = include_str!("../../config/reference-rig.yaml");
 
@@ -311,6 +317,15 @@ fn parse_ropes(
             return Err(RigError::Invalid {
                 field: particles_child.path.clone(),
                 problem: "must be at least 1".into(),
+            });
+        }
+        if particles > MAX_PARTICLES {
+            return Err(RigError::Invalid {
+                field: particles_child.path.clone(),
+                problem: format!(
+                    "is {particles}; at most {MAX_PARTICLES} particles per segment are accepted \
+                     (the reference rig uses 2 to 10)"
+                ),
             });
         }
         let length_child = n.req("length")?;
