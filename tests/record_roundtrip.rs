@@ -491,9 +491,19 @@ fn every_truncation_and_damage_is_a_warning_never_a_panic() {
     let sizes = three_chunk_file(&full);
     let bytes = std::fs::read(&full).expect("read");
     let cut = dir.path().join("cut.mcap");
-    let mut last = 0;
-    for at in (0..bytes.len()).step_by(97).chain([bytes.len() - 1]) {
-        std::fs::write(&cut, &bytes[..at]).expect("write cut");
+    std::fs::write(&cut, &bytes).expect("write copy");
+    let file = std::fs::OpenOptions::new()
+        .write(true)
+        .open(&cut)
+        .expect("open copy");
+    // Shorter and shorter: the messages recovered never increase, never fall below the
+    // chunks that are complete, and nothing fails but "not MCAP" for a cut inside the magic.
+    let mut cuts: Vec<usize> = (0..bytes.len()).step_by(97).collect();
+    cuts.push(bytes.len() - 1);
+    cuts.reverse();
+    let mut previous = usize::MAX;
+    for at in cuts {
+        file.set_len(at as u64).expect("truncate");
         match BagReader::open(&cut) {
             Err(RecordError::NotMcap { .. }) => assert!(at < 8, "cut at {at}"),
             Err(other) => panic!("cut at {at}: {other}"),
@@ -501,25 +511,31 @@ fn every_truncation_and_damage_is_a_warning_never_a_panic() {
                 let _ = reader.info().expect("info");
                 let (messages, _) = read_all(&cut);
                 let n = messages.len();
-                assert!(n >= last, "cut at {at}: {n} < {last}");
+                assert!(n <= previous, "cut at {at}: {n} > {previous}");
                 let complete_chunks = sizes.iter().filter(|&&s| s as usize <= at).count();
                 assert!(n >= complete_chunks * 100, "cut at {at}: {n} messages");
-                last = n;
+                if at == bytes.len() - 1 {
+                    assert_eq!(n, 300, "only the end magic is missing");
+                }
+                previous = n;
             }
         }
     }
-    assert_eq!(last, 300);
-    // Flipped bytes anywhere: whatever is read, nothing panics.
+    // A flipped byte anywhere: whatever is read, nothing panics.
+    use std::os::unix::fs::FileExt as _;
+    file.set_len(0).expect("truncate");
+    file.write_all_at(&bytes, 0).expect("restore");
     for at in (8..bytes.len()).step_by(53) {
-        let mut damaged = bytes.clone();
-        damaged[at] ^= 0xA5;
-        std::fs::write(&cut, &damaged).expect("write damaged");
+        file.write_all_at(&[bytes[at] ^ 0xA5], at as u64)
+            .expect("damage");
         if let Ok(reader) = BagReader::open(&cut) {
             let _ = reader.info();
             if let Ok(messages) = reader.messages(&TopicFilter::all()) {
                 assert!(messages.count() <= 300);
             }
         }
+        file.write_all_at(&bytes[at..=at], at as u64)
+            .expect("repair");
     }
 }
 

@@ -150,3 +150,25 @@ pub enum DropReason {
     #[error("recorder stopped")]
     Stopped,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enospc_is_a_full_disk_and_other_errors_are_not() {
+        let path = std::path::Path::new("bags/x.mcap");
+        let full =
+            RecordError::from_write(path, mcap::McapError::Io(io::Error::from_raw_os_error(28)));
+        assert!(full.is_disk_full());
+        assert!(full
+            .to_string()
+            .starts_with("disk full while writing bags/x.mcap"));
+        let denied = RecordError::from_write(
+            path,
+            mcap::McapError::Io(io::Error::from(io::ErrorKind::PermissionDenied)),
+        );
+        assert!(!denied.is_disk_full());
+        assert!(matches!(denied, RecordError::Write { .. }));
+    }
+}

@@ -180,8 +180,9 @@ impl BagReader {
             source,
         };
         let mut file = File::open(&path).map_err(open_err)?;
-        let file_size_bytes = file.metadata().map_err(open_err)?.len();
-        if file.metadata().map_err(open_err)?.is_dir() {
+        let file_meta = file.metadata().map_err(open_err)?;
+        let file_size_bytes = file_meta.len();
+        if file_meta.is_dir() {
             return Err(RecordError::NotMcap {
                 path,
                 found: "a directory".to_string(),

@@ -803,3 +803,47 @@ impl Worker {
         result
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_name_their_field() {
+        assert!(RecorderConfig::default().validate().is_ok());
+        let bad = [
+            RecorderConfig {
+                queue_capacity_messages: 0,
+                ..RecorderConfig::default()
+            },
+            RecorderConfig {
+                flush_interval_secs: f64::NAN,
+                ..RecorderConfig::default()
+            },
+            RecorderConfig {
+                max_file_duration_secs: -1.0,
+                ..RecorderConfig::default()
+            },
+            RecorderConfig {
+                file_prefix: "a/b".to_string(),
+                ..RecorderConfig::default()
+            },
+        ];
+        let fields: Vec<&str> = bad
+            .iter()
+            .map(|c| match c.validate() {
+                Err(RecordError::InvalidConfig { field, .. }) => field,
+                other => panic!("expected InvalidConfig, got {other:?}"),
+            })
+            .collect();
+        assert_eq!(
+            fields,
+            [
+                "queue_capacity_messages",
+                "flush_interval_secs",
+                "max_file_duration_secs",
+                "file_prefix"
+            ]
+        );
+    }
+}
