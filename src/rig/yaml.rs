@@ -61,16 +61,34 @@ impl<'a> Node<'a> {
         }
     }
 
+    /// The value, refusing a YAML tag. serde_yaml_ng resolves the standard tags (`!!float`,
+    /// `!!str`) itself and keeps any other (`!slug 0.37`) as `Value::Tagged`, which its `as_*`
+    /// accessors silently unwrap: a tag that names a unit or a type would then be ignored, and
+    /// `mass: !slug 0.3767` read as 0.3767 kg.
+    fn plain(&self) -> Result<&'a Value, RigError> {
+        match self.value {
+            Value::Tagged(t) => Err(RigError::WrongType {
+                field: self.path.to_string(),
+                expected: "a plain value (this program reads no YAML tags; SI units only)".into(),
+                found: format!("a value tagged `{}`", t.tag),
+            }),
+            v => Ok(v),
+        }
+    }
+
     /// The child under `key`, or None if absent (or null).
     pub fn opt(&self, key: &str) -> Result<Option<Child<'a>>, RigError> {
         let map = self
-            .value
+            .plain()?
             .as_mapping()
             .ok_or_else(|| self.wrong("a mapping"))?;
-        Ok(map.get(key).filter(|v| !v.is_null()).map(|value| Child {
-            path: join(self.path, key),
-            value,
-        }))
+        Ok(map
+            .get(key)
+            .filter(|v| !matches!(v, Value::Null))
+            .map(|value| Child {
+                path: join(self.path, key),
+                value,
+            }))
     }
 
     /// The child under `key`; a missing key is an error naming it.
@@ -83,18 +101,20 @@ impl<'a> Node<'a> {
     /// The entries of a mapping, in file order, keys as strings.
     pub fn entries(&self) -> Result<Vec<(String, Child<'a>)>, RigError> {
         let map = self
-            .value
+            .plain()?
             .as_mapping()
             .ok_or_else(|| self.wrong("a mapping"))?;
         map.iter()
             .map(|(k, v)| {
-                let key = k
-                    .as_str()
-                    .ok_or_else(|| RigError::Invalid {
-                        field: self.path.to_string(),
-                        problem: "has a key that is not a string".into(),
-                    })?
-                    .to_string();
+                let key = match k {
+                    Value::String(s) => Some(s.as_str()),
+                    _ => None,
+                }
+                .ok_or_else(|| RigError::Invalid {
+                    field: self.path.to_string(),
+                    problem: "has a key that is not a string".into(),
+                })?
+                .to_string();
                 let path = join(self.path, &key);
                 Ok((key, Child { path, value: v }))
             })
@@ -102,11 +122,14 @@ impl<'a> Node<'a> {
     }
 
     pub fn is_mapping(&self) -> bool {
-        self.value.is_mapping()
+        matches!(self.value, Value::Mapping(_))
     }
 
     pub fn f64(&self) -> Result<f64, RigError> {
-        let x = self.value.as_f64().ok_or_else(|| self.wrong("a number"))?;
+        let x = self
+            .plain()?
+            .as_f64()
+            .ok_or_else(|| self.wrong("a number"))?;
         if !x.is_finite() {
             return Err(RigError::Invalid {
                 field: self.path.to_string(),
@@ -140,21 +163,21 @@ impl<'a> Node<'a> {
 
     pub fn usize(&self) -> Result<usize, RigError> {
         let n = self
-            .value
+            .plain()?
             .as_u64()
             .ok_or_else(|| self.wrong("a whole number ≥ 0"))?;
         usize::try_from(n).map_err(|_| self.wrong("a smaller whole number"))
     }
 
     pub fn str(&self) -> Result<&'a str, RigError> {
-        self.value.as_str().ok_or_else(|| self.wrong("a string"))
+        self.plain()?.as_str().ok_or_else(|| self.wrong("a string"))
     }
 
     /// A list of exactly `n` finite numbers.
     pub fn numbers(&self, n: usize) -> Result<Vec<f64>, RigError> {
         let expected = format!("a list of {n} numbers");
         let seq = self
-            .value
+            .plain()?
             .as_sequence()
             .ok_or_else(|| self.wrong(&expected))?;
         if seq.len() != n {
