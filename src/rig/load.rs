@@ -29,9 +29,21 @@ pub fn reference_rig() -> RigSpec {
 
 /// Read a rig file from disk.
 pub fn load_rig_file(path: &std::path::Path) -> Result<RigSpec, RigError> {
-    let text = std::fs::read_to_string(path).map_err(|e| RigError::Io {
+    let bytes = std::fs::read(path).map_err(|e| RigError::Io {
         path: path.display().to_string(),
         reason: e.to_string(),
+    })?;
+    // A file that was read but is not text is a content error, not an I/O one: say where.
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let column = String::from_utf8_lossy(&good[line_start..]).chars().count() + 1;
+        RigError::Yaml {
+            at: format!(" at line {line}, column {column}"),
+            reason: "the file is not UTF-8 text (a rig file is UTF-8 YAML; is it a binary file?)"
+                .into(),
+        }
     })?;
     parse_rig(&text)
 }
