@@ -58,12 +58,15 @@ pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
         reason: e.to_string(),
     })?;
     let root = Node::root(&value);
-    if !root.is_mapping() {
+    if value.is_null() {
         return Err(RigError::WrongType {
             field: "(top level)".into(),
-            expected: "a mapping".into(),
-            found: "something else".into(),
+            expected: "a mapping (schema, units, machine, bodies, ropes, ...)".into(),
+            found: "nothing: the file is empty or holds only comments".into(),
         });
+    }
+    if !root.is_mapping() {
+        return Err(root.wrong("a mapping (schema, units, machine, bodies, ropes, ...)"));
     }
     let schema = root.req("schema")?;
     let tag = schema.node().str()?;

@@ -27,15 +27,20 @@ impl<'a> Child<'a> {
     }
 }
 
-fn kind(v: &Value) -> &'static str {
+/// What a value is, for an error message: its kind, and for a scalar the value itself.
+fn describe(v: &Value) -> String {
     match v {
-        Value::Null => "nothing (null)",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Sequence(_) => "a list",
-        Value::Mapping(_) => "a mapping",
-        Value::Tagged(_) => "a tagged value",
+        Value::Null => "nothing (null)".into(),
+        Value::Bool(b) => format!("the boolean `{b}`"),
+        Value::Number(n) => format!("the number {n}"),
+        Value::String(s) if s.chars().count() > 40 => {
+            let head: String = s.chars().take(40).collect();
+            format!("the string `{head}...`")
+        }
+        Value::String(s) => format!("the string `{s}`"),
+        Value::Sequence(q) => format!("a list of {} items", q.len()),
+        Value::Mapping(_) => "a mapping".into(),
+        Value::Tagged(t) => format!("a value tagged `{}`", t.tag),
     }
 }
 
@@ -53,11 +58,21 @@ impl<'a> Node<'a> {
         Node { path: "", value }
     }
 
-    fn wrong(&self, expected: &str) -> RigError {
+    /// The path for a message: the root has none of its own.
+    fn field(&self) -> String {
+        if self.path.is_empty() {
+            "(top level)".into()
+        } else {
+            self.path.to_string()
+        }
+    }
+
+    /// `expected` was wanted here; say what was found instead.
+    pub fn wrong(&self, expected: &str) -> RigError {
         RigError::WrongType {
-            field: self.path.to_string(),
+            field: self.field(),
             expected: expected.to_string(),
-            found: kind(self.value).to_string(),
+            found: describe(self.value),
         }
     }
 
@@ -68,7 +83,7 @@ impl<'a> Node<'a> {
     fn plain(&self) -> Result<&'a Value, RigError> {
         match self.value {
             Value::Tagged(t) => Err(RigError::WrongType {
-                field: self.path.to_string(),
+                field: self.field(),
                 expected: "a plain value (this program reads no YAML tags; SI units only)".into(),
                 found: format!("a value tagged `{}`", t.tag),
             }),
@@ -111,8 +126,8 @@ impl<'a> Node<'a> {
                     _ => None,
                 }
                 .ok_or_else(|| RigError::Invalid {
-                    field: self.path.to_string(),
-                    problem: "has a key that is not a string".into(),
+                    field: self.field(),
+                    problem: format!("has a key that is not a string: {}", describe(k)),
                 })?
                 .to_string();
                 let path = join(self.path, &key);
