@@ -208,7 +208,7 @@ fn record_pose_and_float64(dir: &Path, config: RecorderConfig, n: u32) -> Vec<Pa
         "parameters".to_string(),
         "record: true\nrate_hz: 50.0\n".to_string(),
     );
-    handle.set_metadata("dragline", meta);
+    handle.set_metadata("dragline", meta).expect("metadata");
     for i in 0..n {
         let log = 1_797_087_480_000_000_000 + u64::from(i) * 20_000_000;
         while handle

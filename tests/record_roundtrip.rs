@@ -257,7 +257,10 @@ fn recorder_round_trip_from_two_threads() {
     assert!(matches!(recorder.status().state, RecorderState::Recording));
     let mut meta = BTreeMap::new();
     meta.insert("rig_yaml".to_string(), "name: test\n".to_string());
-    recorder.handle().set_metadata("dragline", meta.clone());
+    recorder
+        .handle()
+        .set_metadata("dragline", meta.clone())
+        .expect("metadata");
     let threads: Vec<_> = (0..2)
         .map(|k| {
             let handle = recorder.handle();

@@ -239,12 +239,21 @@ impl RecorderHandle {
 
     /// Writes a metadata record `name` (e.g. `dragline` with the rig YAML and the node's
     /// parameters) to the current file, and again to every file rolled over to. A later call
-    /// with the same name replaces it for later files. Never blocks on the disk.
-    pub fn set_metadata(&self, name: impl Into<String>, entries: BTreeMap<String, String>) {
+    /// with the same name replaces it for later files. Never blocks on the disk; refused with
+    /// [`DropReason::Stopped`] once the recorder has finished.
+    pub fn set_metadata(
+        &self,
+        name: impl Into<String>,
+        entries: BTreeMap<String, String>,
+    ) -> Result<(), DropReason> {
+        if self.shared.stopped.load(Ordering::SeqCst) {
+            return Err(DropReason::Stopped);
+        }
         lock(&self.shared.pending_metadata).push((name.into(), entries));
         self.shared.metadata_dirty.store(true, Ordering::SeqCst);
         // If the queue is full the writer is busy and will see the flag on its next round.
         let _ = self.tx.try_send(Command::Wake);
+        Ok(())
     }
 
     /// A snapshot of the counters and the state.
