@@ -38,6 +38,6 @@ pub enum RigError {
         point: String,
         known: String,
     },
-    #[error("rig file: body `{body}` is free: {why}")]
+    #[error("rig file: `bodies.{body}` is free: {why}")]
     FreeBody { body: String, why: String },
 }
