@@ -371,6 +371,17 @@ fn parse_ropes(
                         problem: format!("is `{text}`; a sheave must sit on a body"),
                     });
                 };
+                // One side would run from a point to itself, which a whole rope may not either.
+                if anchor == from || anchor == to {
+                    let end = if anchor == from { "from" } else { "to" };
+                    return Err(RigError::Invalid {
+                        field: v.path.clone(),
+                        problem: format!(
+                            "is `{text}`, the rope's own `{end}` point; a sheave must sit \
+                             between the two ends"
+                        ),
+                    });
+                }
                 let split_child = n.req("particles_split")?;
                 let split = split_child.node().numbers(2)?;
                 // Checked as floats: a side of 1e300 must be refused, not cast and overflowed.
