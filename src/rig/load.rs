@@ -398,7 +398,7 @@ fn parse_ropes(
                 if matches!(length, RopeLength::Reeled { .. }) {
                     return Err(RigError::Invalid {
                         field: v.path.clone(),
-                        problem: "a reeled rope over a sheave is not supported".into(),
+                        problem: "is a sheave on a reeled rope, which is not supported: a rope over a sheave needs a fixed `length`".into(),
                     });
                 }
                 Some(SheaveSpec {
