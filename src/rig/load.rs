@@ -48,15 +48,42 @@ pub fn load_rig_file(path: &std::path::Path) -> Result<RigSpec, RigError> {
     parse_rig(&text)
 }
 
-/// Parse rig YAML text.
-pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
-    let value: Value = serde_yaml_ng::from_str(text).map_err(|e| RigError::Yaml {
+fn yaml_error(e: serde_yaml_ng::Error) -> RigError {
+    RigError::Yaml {
         at: e
             .location()
             .map(|l| format!(" at line {}, column {}", l.line(), l.column()))
             .unwrap_or_default(),
         reason: e.to_string(),
-    })?;
+    }
+}
+
+/// The single YAML document of a rig file. `serde_yaml_ng::from_str` reports any text after
+/// the first complete node as "more than one document", without a location, which hides the
+/// real syntax error (an INI file's `[rig]` line is a complete node); reading the documents one
+/// by one gives the parser's own message and position for it.
+fn single_document(text: &str) -> Result<Value, RigError> {
+    use serde::Deserialize;
+    let mut docs = serde_yaml_ng::Deserializer::from_str(text);
+    let value = match docs.next() {
+        Some(doc) => Value::deserialize(doc).map_err(yaml_error)?,
+        None => Value::Null,
+    };
+    match docs.next().map(Value::deserialize) {
+        None => Ok(value),
+        Some(Err(e)) => Err(yaml_error(e)),
+        Some(Ok(_)) => Err(RigError::Yaml {
+            at: String::new(),
+            reason: "the file holds more than one YAML document (a `---` line after the \
+                     first); a rig file is a single document"
+                .into(),
+        }),
+    }
+}
+
+/// Parse rig YAML text.
+pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
+    let value = single_document(text)?;
     let root = Node::root(&value);
     if value.is_null() {
         return Err(RigError::WrongType {
@@ -670,7 +697,7 @@ fn parse_settle(s: Option<Child>) -> Result<SettleSpec, RigError> {
         max_time_s: 60.0,
         reel_speed_m_s: 0.1524,
         swing_speed_rad_s: 0.2,
-        time_step_safety: 0.5,
+        time_step_safety: 0.8,
     };
     let Some(s) = s else { return Ok(spec) };
     let n = s.node();
