@@ -49,13 +49,17 @@ pub fn load_rig_file(path: &std::path::Path) -> Result<RigSpec, RigError> {
 }
 
 fn yaml_error(e: serde_yaml_ng::Error) -> RigError {
-    RigError::Yaml {
-        at: e
-            .location()
-            .map(|l| format!(" at line {}, column {}", l.line(), l.column()))
-            .unwrap_or_default(),
-        reason: e.to_string(),
-    }
+    let mut reason = e.to_string();
+    let at = match e.location() {
+        Some(l) => {
+            // The parser's message repeats the position; `at` already says it.
+            let own = format!(" at line {} column {}", l.line(), l.column());
+            reason = reason.replacen(&own, "", 1);
+            format!(" at line {}, column {}", l.line(), l.column())
+        }
+        None => String::new(),
+    };
+    RigError::Yaml { at, reason }
 }
 
 /// The single YAML document of a rig file. `serde_yaml_ng::from_str` reports any text after
