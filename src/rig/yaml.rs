@@ -27,6 +27,23 @@ impl<'a> Child<'a> {
     }
 }
 
+/// `s` with its control characters escaped (`\n`, `\u{1b}`), for quoting it in a message.
+fn one_line(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+fn has_control(s: &str) -> bool {
+    s.chars().any(char::is_control)
+}
+
 /// What a value is, for an error message: its kind, and for a scalar the value itself.
 fn describe(v: &Value) -> String {
     match v {
@@ -35,9 +52,9 @@ fn describe(v: &Value) -> String {
         Value::Number(n) => format!("the number {n}"),
         Value::String(s) if s.chars().count() > 40 => {
             let head: String = s.chars().take(40).collect();
-            format!("the string `{head}...`")
+            format!("the string `{}...`", one_line(&head))
         }
-        Value::String(s) => format!("the string `{s}`"),
+        Value::String(s) => format!("the string `{}`", one_line(s)),
         Value::Sequence(q) => format!("a list of {} items", q.len()),
         Value::Mapping(_) => "a mapping".into(),
         Value::Tagged(t) => format!("a value tagged `{}`", t.tag),
@@ -130,6 +147,15 @@ impl<'a> Node<'a> {
                     problem: format!("has a key that is not a string: {}", describe(k)),
                 })?
                 .to_string();
+                if has_control(&key) {
+                    return Err(RigError::Invalid {
+                        field: self.field(),
+                        problem: format!(
+                            "has a key `{}` with a control character; names are one line of text",
+                            one_line(&key)
+                        ),
+                    });
+                }
                 let path = join(self.path, &key);
                 Ok((key, Child { path, value: v }))
             })
@@ -184,8 +210,23 @@ impl<'a> Node<'a> {
         usize::try_from(n).map_err(|_| self.wrong("a smaller whole number"))
     }
 
+    /// A one-line string. Every string the reader keeps is a name, a tag or a reference that
+    /// errors and reports quote: a line break or an escape in one would split or forge a line.
     pub fn str(&self) -> Result<&'a str, RigError> {
-        self.plain()?.as_str().ok_or_else(|| self.wrong("a string"))
+        let s = self
+            .plain()?
+            .as_str()
+            .ok_or_else(|| self.wrong("a string"))?;
+        if has_control(s) {
+            return Err(RigError::Invalid {
+                field: self.field(),
+                problem: format!(
+                    "is `{}`, which holds a control character; it must be one line of text",
+                    one_line(s)
+                ),
+            });
+        }
+        Ok(s)
     }
 
     /// A list of exactly `n` finite numbers.
