@@ -1,0 +1,1 @@
+# BAD: an empty document: nothing but this comment

@@ -1,0 +1,2 @@
+# BAD: YAML, but a single string rather than a mapping
+dragline rig, see reference-rig.yaml
