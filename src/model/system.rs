@@ -49,6 +49,19 @@ pub struct Sheave {
     pub state_offset: usize,
 }
 
+/// Smallest share of a sheave rope's length either side may keep (the stops of the slide).
+pub const SHEAVE_MIN_FRACTION: f64 = 0.1;
+
+impl Sheave {
+    /// The range the split u may take (m).
+    pub fn stops(&self) -> (f64, f64) {
+        (
+            SHEAVE_MIN_FRACTION * self.total_length_m,
+            (1.0 - SHEAVE_MIN_FRACTION) * self.total_length_m,
+        )
+    }
+}
+
 /// Artificial loads resolved per strand, body and sheave.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Loads {
@@ -117,6 +130,9 @@ pub struct Motion {
     pub force_residual: f64,
     /// Which mass has the largest residual: beads, then bodies, then sheaves (see `mass_name`).
     pub worst_mass: usize,
+    /// |Σ net real force over every mass| / weight: the global balance error (MODEL.md §7),
+    /// which per-mass residuals alone do not bound.
+    pub net_force_residual: f64,
 }
 
 const PI: f64 = std::f64::consts::PI;
@@ -618,6 +634,8 @@ impl System {
                 self.n_beads + self.bodies.len() + k,
             );
         }
+        let net: Vec3 = sc.bead_force.iter().chain(&sc.body_force).sum();
+        m.net_force_residual = net.norm() / weight;
         m.force_residual /= weight;
         m
     }
@@ -649,7 +667,9 @@ impl System {
         )
     }
 
-    /// Renormalise every body quaternion (after each integration step).
+    /// After each integration step: renormalise every body quaternion, and keep each sheave's
+    /// split inside its stops (a side may not shrink below `SHEAVE_MIN_FRACTION` of the rope;
+    /// the rope stops there, its slide rate zeroed).
     pub fn normalize(&self, y: &mut [f64]) {
         for b in 0..self.bodies.len() {
             let o = self.body_offset + BODY_STATES * b + 6;
@@ -659,6 +679,14 @@ impl System {
                 for k in 0..4 {
                     y[o + k] /= n;
                 }
+            }
+        }
+        for sh in &self.sheaves {
+            let (lo, hi) = sh.stops();
+            let o = sh.state_offset;
+            if y[o] < lo || y[o] > hi {
+                y[o] = y[o].clamp(lo, hi);
+                y[o + 1] = 0.0;
             }
         }
     }

@@ -1,6 +1,7 @@
 //! The settle loop: RK4, the prescribed-motion tables, the time factor f_T and the simulator
 //! that ties them together (MODEL.md §5-§7). Steps a model; does no I/O and reads no clock.
 
+pub mod maneuver;
 pub mod rk4;
 pub mod schedule;
 pub mod simulator;

@@ -144,9 +144,25 @@ impl Schedule {
         self.knots.last().map(|k| k.t_s).unwrap_or(0.0)
     }
 
-    /// Whether the ropes are moving at time `t`.
+    /// Whether the ropes or the boom are moving at time `t` (a rate is non-zero).
     pub fn moving(&self, t: f64) -> bool {
-        t < self.end_s()
+        let s = self.at(t);
+        s.hoist_rate != 0.0 || s.drag_rate != 0.0 || s.azimuth_rate != 0.0
+    }
+
+    /// End of the move in progress or last begun at `t`: the first knot at or after `t` where
+    /// the motion stops (s).
+    pub fn move_end_s(&self, t: f64) -> f64 {
+        let mut end = self.knots[0].t_s;
+        for w in self.knots.windows(2) {
+            let moves = w[0].hoist_m != w[1].hoist_m
+                || w[0].drag_m != w[1].drag_m
+                || w[0].azimuth_rad != w[1].azimuth_rad;
+            if moves && w[0].t_s <= t {
+                end = w[1].t_s;
+            }
+        }
+        end
     }
 
     /// Interpolated values and rates at `t`.
@@ -211,7 +227,7 @@ mod tests {
         let mid = s.at(2.5);
         assert!((mid.knot.drag_m - (4.6 - 0.0762)).abs() < 1e-12);
         assert!((mid.drag_rate + 0.1524).abs() < 1e-12);
-        assert!(s.moving(2.9) && !s.moving(3.0));
+        assert!(s.moving(2.9) && !s.moving(3.0 + 1e-9));
         assert_eq!(s.at(10.0).drag_rate, 0.0);
         assert!((s.at(10.0).knot.drag_m - to.drag_length_m).abs() < 1e-15);
     }

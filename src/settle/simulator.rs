@@ -88,6 +88,11 @@ pub enum SimError {
     UnknownPreset(String, String),
 }
 
+/// Cold start: how many times the reeled ropes are paid out to find a slack start, and by
+/// what fraction of their free length each time.
+const MAX_SLACK_TRIES: usize = 20;
+const SLACK_PAYOUT: f64 = 0.03;
+
 /// Steps between non-finite checks and rollback snapshots.
 const GUARD_EVERY: u64 = 200;
 
@@ -172,11 +177,44 @@ impl Simulator {
             sys,
             rig,
         };
-        let drive = sim.drive(0.0, 0.0);
-        sim.y = slack_state(&sim.sys, &drive);
+        // Start slack, as the paper does: where the commanded lengths leave no slack hanging
+        // (a tight line), start with the reeled ropes paid out a little longer and reel in.
+        let mut start = *initial;
+        for _ in 0..MAX_SLACK_TRIES {
+            sim.schedule = Schedule::hold(knot(0.0, &start));
+            let drive = sim.drive(0.0, 0.0);
+            sim.y = slack_state(&sim.sys, &drive);
+            if sim.largest_tension() <= sim.sys.total_weight(&sim.sc) {
+                break;
+            }
+            start.hoist_length_m +=
+                SLACK_PAYOUT * (start.hoist_length_m - sim.sys.hoist_reel_offset_m);
+            start.drag_length_m +=
+                SLACK_PAYOUT * (start.drag_length_m - sim.sys.drag_reel_offset_m);
+        }
         sim.good = sim.y.clone();
-        sim.step = stable_time_step(&sim.sys, &drive, &sim.y, sim.rig.settle.time_step_safety);
+        if start != *initial {
+            let from = knot(0.0, &start);
+            sim.schedule = Schedule::ramp(
+                from,
+                initial,
+                sim.rig.settle.reel_speed_m_s,
+                sim.rig.settle.swing_speed_rad_s,
+            );
+        }
+        sim.begin(initial);
         Ok(sim)
+    }
+
+    /// Largest static element tension of the current state (N); fills `sc`.
+    fn largest_tension(&mut self) -> f64 {
+        let d = self.drive(self.t_s, 0.0);
+        self.sys.loads(&d, &self.y, &mut self.sc, None);
+        self.sc
+            .tension
+            .iter()
+            .flatten()
+            .fold(0.0, |m: f64, t| m.max(*t))
     }
 
     /// The reference rig, cold-started at `initial`, with the named preset (`None`: default).
@@ -272,9 +310,10 @@ impl Simulator {
         self.step = if a.dt_s <= b.dt_s { a } else { b };
     }
 
-    /// One RK4 step. Returns false once the settle has ended (rest, timeout or divergence).
+    /// One RK4 step, whatever the phase. Returns false (and takes no step) once the state has
+    /// diverged; the state is then the last finite one.
     pub fn step(&mut self) -> bool {
-        if self.done() {
+        if self.diverged {
             return false;
         }
         let dt = self.step.dt_s;
@@ -294,8 +333,8 @@ impl Simulator {
         );
         self.t_s += dt;
         self.steps += 1;
-        if self.steps % GUARD_EVERY == 0 {
-            if System::is_finite(&self.y) {
+        if self.steps % GUARD_EVERY == 0 || !self.motion.force_residual.is_finite() {
+            if System::is_finite(&self.y) && self.motion.force_residual.is_finite() {
                 self.good.copy_from_slice(&self.y);
             } else {
                 self.y.copy_from_slice(&self.good);
@@ -306,12 +345,14 @@ impl Simulator {
         let moving = self.schedule.moving(self.t_s);
         self.ctl
             .update(self.t_s, moving, &self.motion, &self.rig.settle);
-        !self.done()
+        true
     }
 
-    /// Whether this settle has ended.
+    /// Whether this settle has ended: at rest with no move left, timed out, or diverged.
     pub fn done(&self) -> bool {
-        self.diverged || self.ctl.at_rest() || self.elapsed() > self.rig.settle.max_time_s
+        self.diverged
+            || (self.ctl.at_rest() && self.t_s >= self.schedule.end_s())
+            || self.elapsed() > self.rig.settle.max_time_s
     }
 
     /// Simulated time since the last command (s).
@@ -321,11 +362,12 @@ impl Simulator {
 
     /// Step until rest, timeout or divergence.
     pub fn settle(&mut self) -> SettleReport {
-        while self.step() {}
+        while !self.done() && self.step() {}
         self.report()
     }
 
-    /// Step for `seconds` of simulated time (or until the settle ends).
+    /// Step for `seconds` of simulated time whatever the phase (a manoeuvre's time history).
+    /// Returns false if the state diverged.
     pub fn run_for(&mut self, seconds: f64) -> bool {
         let end = self.t_s + seconds;
         while self.t_s < end {
@@ -348,7 +390,7 @@ impl Simulator {
             Outcome::InProgress
         };
         let rest_t = match self.ctl.phase {
-            Phase::Rest { t_s } => Some(t_s - self.schedule.end_s().max(self.command_t_s)),
+            Phase::Rest { t_s } => Some(t_s - self.schedule.move_end_s(t_s).max(self.command_t_s)),
             _ => None,
         };
         SettleReport {
@@ -493,5 +535,12 @@ impl Simulator {
     /// The preset in use.
     pub fn preset(&self) -> &ArtificialPreset {
         &self.preset
+    }
+
+    /// Change the artificial-load preset from now on (the state is kept).
+    pub fn set_preset(&mut self, preset: ArtificialPreset) {
+        self.sys.set_preset(&preset);
+        self.ctl = TimeFactor::new(&preset);
+        self.preset = preset;
     }
 }

@@ -81,11 +81,13 @@ impl TimeFactor {
         self.quiet_since_s = None;
     }
 
-    /// Whether `m` meets the rest tolerances, scaled by `k`.
+    /// Whether `m` meets the rest tolerances, scaled by `k`. The residual bound holds for every
+    /// mass and for their sum, so an accepted state also balances globally to the same bound.
     fn quiet(m: &Motion, spec: &SettleSpec, k: f64) -> bool {
         m.max_speed_m_s < k * spec.rest_speed_m_s
             && m.max_angular_rate_rad_s < k * spec.rest_angular_rate_rad_s
             && m.force_residual < k * spec.rest_force_residual
+            && m.net_force_residual < k * spec.rest_force_residual
     }
 
     /// Update with the state at time `t` (its motion) and return f_T for the next step.
