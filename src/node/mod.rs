@@ -1,6 +1,33 @@
-//! The ROS 2 adapter: command line, names, environment, message types, and (later) the node.
+//! The ROS 2 adapter: command line, names, environment, message types, and the node itself
+//! (`dragline node`): length commands in, equilibrium out, over DDS.
+//!
+//! One concept per file:
+//! - [`interface`]: node name, namespace, every topic and service name, their QoS;
+//! - [`params`]: the declared parameters and the [`params::Settings`] they make up;
+//! - [`commands`]: command updates from the topics, composed into full commands;
+//! - [`engine`]: the settle method as a trait (the dynamic-relaxation simulator today);
+//! - [`worker`]: the settle loop on its own thread, latest-wins inbox, transients;
+//! - [`publish`]: equilibrium → ROS messages (SI, REP 103, frame `world`);
+//! - [`outputs`]: the publishers and when they publish; [`rosout`]: log lines;
+//! - [`inputs`]: the command subscriptions; [`service`]: `~/settle`;
+//! - [`tap`]: the one point every received and published message passes through (recorder);
+//! - [`run`]: startup, the event loop, shutdown on SIGINT/SIGTERM.
 
+pub mod commands;
 pub mod context;
+pub mod engine;
+pub mod inputs;
+pub mod interface;
 pub mod msgs;
 pub mod names;
+pub mod outputs;
+pub mod params;
+pub mod publish;
 pub mod ros_args;
+pub mod rosout;
+pub mod run;
+pub mod service;
+pub mod tap;
+pub mod worker;
+
+pub use run::{NodeArgs, NodeError};

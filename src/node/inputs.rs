@@ -1,0 +1,169 @@
+//! The command subscriptions: `hoist_length_cmd`, `drag_length_cmd`, `boom_azimuth_cmd`
+//! (`std_msgs/msg/Float64`) and `command` (`dragline_msgs/msg/Command`), reliable, volatile,
+//! keep-last 10. Each runs as its own task: take, tap, hand to the worker's inbox (a cheap
+//! check, never a settle), report a rejection to the publishers.
+
+use std::sync::Arc;
+
+use futures::StreamExt;
+use tokio::sync::mpsc;
+
+use crate::node::commands::CommandUpdate;
+use crate::node::interface::{self, COMMAND_QOS};
+use crate::node::msgs::{Command as CommandMsg, Float64, RosType};
+use crate::node::names::{to_ros2_client_name, NameResolver};
+use crate::node::outputs::InputEvent;
+use crate::node::run::NodeError;
+use crate::node::tap::{now_ns, Direction, TapPoint, TapTopic};
+use crate::node::worker::WorkerHandle;
+
+/// A message type that carries a command update.
+pub trait CommandMessage: RosType + serde::de::DeserializeOwned + serde::Serialize + Send {
+    /// The update, given which topic it came on.
+    fn update(&self, kind: InputKind) -> CommandUpdate;
+    /// The sender's stamp, if the message has one (ns since the epoch).
+    fn stamp_ns(&self) -> Option<i64>;
+}
+
+/// Which command topic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputKind {
+    /// `hoist_length_cmd`.
+    Hoist,
+    /// `drag_length_cmd`.
+    Drag,
+    /// `boom_azimuth_cmd`.
+    Azimuth,
+    /// `command`.
+    Full,
+}
+
+impl CommandMessage for Float64 {
+    fn update(&self, kind: InputKind) -> CommandUpdate {
+        match kind {
+            InputKind::Hoist => CommandUpdate::Hoist(self.data),
+            InputKind::Drag => CommandUpdate::Drag(self.data),
+            // `Full` never carries a Float64; treat it as an azimuth to stay total.
+            InputKind::Azimuth | InputKind::Full => CommandUpdate::Azimuth(self.data),
+        }
+    }
+    fn stamp_ns(&self) -> Option<i64> {
+        None
+    }
+}
+
+impl CommandMessage for CommandMsg {
+    fn update(&self, _: InputKind) -> CommandUpdate {
+        CommandUpdate::Full {
+            hoist_length_m: self.hoist_length,
+            drag_length_m: self.drag_length,
+            boom_azimuth_rad: self.boom_azimuth,
+        }
+    }
+    fn stamp_ns(&self) -> Option<i64> {
+        let t = self.header.stamp.to_nanos();
+        (t != 0).then_some(t)
+    }
+}
+
+/// One command subscription, ready to run.
+pub struct CommandInput<M: CommandMessage> {
+    subscription: ros2_client::Subscription<M>,
+    kind: InputKind,
+    topic: TapTopic,
+    source: Arc<str>,
+}
+
+impl<M: CommandMessage + 'static> CommandInput<M> {
+    /// Subscribes to the node-relative topic `relative`.
+    pub fn create(
+        node: &mut ros2_client::Node,
+        resolver: &NameResolver,
+        relative: &str,
+        kind: InputKind,
+    ) -> Result<CommandInput<M>, NodeError> {
+        let name = resolver.resolve_topic(relative)?;
+        let profile = COMMAND_QOS.ros2_client();
+        let topic = node
+            .create_topic(
+                &to_ros2_client_name(&name)?,
+                M::message_type_name(),
+                &profile,
+            )
+            .map_err(|e| NodeError::create(&name, e))?;
+        let subscription = node
+            .create_subscription::<M>(&topic, Some(profile))
+            .map_err(|e| NodeError::create(&name, e))?;
+        Ok(CommandInput {
+            subscription,
+            kind,
+            topic: TapTopic::new::<M>(&name, COMMAND_QOS, Direction::Received),
+            source: Arc::from(name.as_str()),
+        })
+    }
+
+    /// Takes messages until the task is dropped.
+    pub async fn run(self, tap: TapPoint, worker: WorkerHandle, events: mpsc::Sender<InputEvent>) {
+        let stream = self.subscription.async_stream();
+        futures::pin_mut!(stream);
+        while let Some(r) = stream.next().await {
+            let (msg, info) = match r {
+                Ok(x) => x,
+                Err(e) => {
+                    tracing::warn!("{}: cannot read a message: {e}", self.source);
+                    continue;
+                }
+            };
+            let sent_ns = info
+                .source_timestamp()
+                .map(|t| t.to_nanos())
+                .filter(|t| *t > 0);
+            tap.message(&self.topic, &msg, sent_ns.map(|t| t as u64));
+            let update = msg.update(self.kind);
+            let stamp = msg
+                .stamp_ns()
+                .or(sent_ns)
+                .unwrap_or_else(|| now_ns() as i64);
+            if let Err(rejection) = worker.submit(update, Arc::clone(&self.source), stamp) {
+                let _ = events
+                    .send(InputEvent::Rejected {
+                        source: Arc::clone(&self.source),
+                        update,
+                        rejection,
+                    })
+                    .await;
+            }
+        }
+    }
+}
+
+/// All four command subscriptions, spawned on the runtime.
+pub fn spawn_all(
+    node: &mut ros2_client::Node,
+    resolver: &NameResolver,
+    tap: &TapPoint,
+    worker: &WorkerHandle,
+    events: &mpsc::Sender<InputEvent>,
+) -> Result<Vec<tokio::task::JoinHandle<()>>, NodeError> {
+    let mut tasks = Vec::new();
+    for (relative, kind) in [
+        (interface::HOIST_LENGTH_CMD, InputKind::Hoist),
+        (interface::DRAG_LENGTH_CMD, InputKind::Drag),
+        (interface::BOOM_AZIMUTH_CMD, InputKind::Azimuth),
+    ] {
+        let input = CommandInput::<Float64>::create(node, resolver, relative, kind)?;
+        tasks.push(tokio::spawn(input.run(
+            tap.clone(),
+            worker.clone(),
+            events.clone(),
+        )));
+    }
+    let input =
+        CommandInput::<CommandMsg>::create(node, resolver, interface::COMMAND, InputKind::Full)?;
+    tasks.push(tokio::spawn(input.run(
+        tap.clone(),
+        worker.clone(),
+        events.clone(),
+    )));
+    Ok(tasks)
+}

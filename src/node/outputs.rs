@@ -1,0 +1,470 @@
+//! The node's publishers and what it publishes when: the worker's and the subscriptions' events
+//! become messages here (through [`crate::node::publish`] and the tap), on the async side.
+//!
+//! - settling: `~/transient` and `/tf` at the `transient_rate` parameter;
+//! - at rest: `state`, `bucket_pose`, `carry_angle`, `tension/<segment>`, `~/markers`, `/tf`
+//!   once (the latched topics hold it for late joiners), a `/rosout` info line;
+//! - not converged: `state` with `report.converged` false (nothing else: the other latched
+//!   topics keep the last converged answer), a `/rosout` warning;
+//! - rejected: a `/rosout` warning naming the value and the limit, nothing else published;
+//! - `/diagnostics`: two entries, `<node>: settle` and `<node>: command`, on every change (at
+//!   most every 100 ms while retargeting) and once a second;
+//! - `/tf` again at the `tf_rate` parameter, so tf listeners keep the frames.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use crate::node::commands::{CommandUpdate, Rejection};
+use crate::node::interface::{self, segment_name, Qos, LATCHED_QOS, ROSOUT_QOS, STREAM_QOS};
+use crate::node::msgs::{
+    DiagnosticArray, DiagnosticStatus, EquilibriumState, Float64, Header, Log, MarkerArray,
+    PoseStamped, TFMessage, Time,
+};
+use crate::node::names::NameResolver;
+use crate::node::params::{read, SharedSettings};
+use crate::node::publish;
+use crate::node::rosout::{logger_name, Rosout};
+use crate::node::run::NodeError;
+use crate::node::tap::{TapPoint, TappedPublisher};
+use crate::node::worker::{Target, WorkerEvent};
+
+/// What the subscription and service tasks report to the publishers.
+#[derive(Debug)]
+pub enum InputEvent {
+    /// A command that failed its limits check.
+    Rejected {
+        /// Topic it came on.
+        source: Arc<str>,
+        /// What it asked.
+        update: CommandUpdate,
+        /// Why not.
+        rejection: Rejection,
+    },
+    /// A log line (from the service, say).
+    Log {
+        /// [`Log::INFO`], [`Log::WARN`], ...
+        level: u8,
+        /// Text.
+        msg: String,
+    },
+}
+
+/// Diagnostics are re-sent this often even when nothing changes.
+const DIAGNOSTICS_PERIOD: Duration = Duration::from_secs(1);
+/// ... and not more often than this for routine changes (retargets in a burst).
+const DIAGNOSTICS_MIN_GAP: Duration = Duration::from_millis(100);
+
+/// The node's publishers and the little state it keeps about what it published.
+pub struct Outputs {
+    node_name: String,
+    resolver: NameResolver,
+    tap: TapPoint,
+    settings: SharedSettings,
+    state: TappedPublisher<EquilibriumState>,
+    transient: TappedPublisher<EquilibriumState>,
+    bucket_pose: TappedPublisher<PoseStamped>,
+    carry_angle: TappedPublisher<Float64>,
+    tensions: BTreeMap<String, TappedPublisher<Float64>>,
+    markers: TappedPublisher<MarkerArray>,
+    tf: TappedPublisher<TFMessage>,
+    diagnostics: TappedPublisher<DiagnosticArray>,
+    rosout: Rosout,
+    diag_settle: DiagnosticStatus,
+    diag_command: DiagnosticStatus,
+    diag_sent: Option<Instant>,
+    diag_dirty: bool,
+    last_tf: Option<TFMessage>,
+    last_tf_sent: Instant,
+    /// Settled answers published (for logs and tests).
+    pub settled_count: u64,
+}
+
+fn create<M: crate::node::msgs::RosType + serde::Serialize>(
+    node: &mut ros2_client::Node,
+    resolver: &NameResolver,
+    relative: &str,
+    qos: Qos,
+    tap: &TapPoint,
+) -> Result<TappedPublisher<M>, NodeError> {
+    let name = resolver.resolve_topic(relative)?;
+    TappedPublisher::create(node, &name, qos, tap)
+}
+
+impl Outputs {
+    /// Creates every publisher: the latched ones, `~/transient`, `/tf`, `/diagnostics`, one
+    /// `tension/<segment>` per segment of the startup rig, and `/rosout` unless `rosout` is false.
+    pub fn create(
+        node: &mut ros2_client::Node,
+        resolver: &NameResolver,
+        settings: &SharedSettings,
+        tap: &TapPoint,
+        rosout: bool,
+    ) -> Result<Outputs, NodeError> {
+        let s = read(settings);
+        let mut tensions = BTreeMap::new();
+        for r in &s.rig.ropes {
+            let n = segment_name(&r.name);
+            let topic = format!("{}{n}", interface::TENSION_PREFIX);
+            tensions.insert(n, create(node, resolver, &topic, LATCHED_QOS, tap)?);
+        }
+        let rosout_pub = if rosout {
+            Some(create(node, resolver, interface::ROSOUT, ROSOUT_QOS, tap)?)
+        } else {
+            None
+        };
+        let node_name = resolver.node_name().to_owned();
+        let hw = s.rig.name.clone();
+        Ok(Outputs {
+            state: create(node, resolver, interface::STATE, LATCHED_QOS, tap)?,
+            transient: create(node, resolver, interface::TRANSIENT, STREAM_QOS, tap)?,
+            bucket_pose: create(node, resolver, interface::BUCKET_POSE, LATCHED_QOS, tap)?,
+            carry_angle: create(node, resolver, interface::CARRY_ANGLE, LATCHED_QOS, tap)?,
+            markers: create(node, resolver, interface::MARKERS, LATCHED_QOS, tap)?,
+            tf: create(node, resolver, interface::TF, LATCHED_QOS, tap)?,
+            diagnostics: create(node, resolver, interface::DIAGNOSTICS, LATCHED_QOS, tap)?,
+            tensions,
+            rosout: Rosout::new(
+                rosout_pub,
+                logger_name(&resolver.fully_qualified_node_name()),
+            ),
+            diag_settle: publish::diagnostic(
+                DiagnosticStatus::OK,
+                &format!("{node_name}: settle"),
+                "starting".into(),
+                &hw,
+                vec![],
+            ),
+            diag_command: publish::diagnostic(
+                DiagnosticStatus::OK,
+                &format!("{node_name}: command"),
+                "no command yet".into(),
+                &hw,
+                vec![],
+            ),
+            node_name,
+            resolver: resolver.clone(),
+            tap: tap.clone(),
+            settings: Arc::clone(settings),
+            diag_sent: None,
+            diag_dirty: true,
+            last_tf: None,
+            last_tf_sent: Instant::now(),
+            settled_count: 0,
+        })
+    }
+
+    /// The logger.
+    pub fn rosout(&self) -> &Rosout {
+        &self.rosout
+    }
+
+    /// When the next timed publication is due (`/tf` re-send or diagnostics).
+    pub fn next_deadline(&self) -> Instant {
+        let diag = match self.diag_sent {
+            None => Instant::now(),
+            Some(t) if self.diag_dirty => t + DIAGNOSTICS_MIN_GAP,
+            Some(t) => t + DIAGNOSTICS_PERIOD,
+        };
+        let hz = read(&self.settings).tf_rate_hz;
+        match (&self.last_tf, hz > 0.0) {
+            (Some(_), true) => diag.min(self.last_tf_sent + Duration::from_secs_f64(1.0 / hz)),
+            _ => diag,
+        }
+    }
+
+    /// Publishes what is due (see [`Outputs::next_deadline`]).
+    pub async fn on_timer(&mut self) {
+        let now = Instant::now();
+        let hz = read(&self.settings).tf_rate_hz;
+        if hz > 0.0 && now >= self.last_tf_sent + Duration::from_secs_f64(1.0 / hz) {
+            if let Some(mut tf) = self.last_tf.clone() {
+                let stamp = Time::now();
+                for t in &mut tf.transforms {
+                    t.header.stamp = stamp;
+                }
+                self.tf.publish(tf).await;
+                self.last_tf_sent = now;
+            }
+        }
+        if now >= self.next_diag_due() {
+            self.send_diagnostics().await;
+        }
+    }
+
+    fn next_diag_due(&self) -> Instant {
+        match self.diag_sent {
+            None => Instant::now(),
+            Some(t) if self.diag_dirty => t + DIAGNOSTICS_MIN_GAP,
+            Some(t) => t + DIAGNOSTICS_PERIOD,
+        }
+    }
+
+    async fn send_diagnostics(&mut self) {
+        let msg = DiagnosticArray {
+            header: Header {
+                stamp: Time::now(),
+                frame_id: String::new(),
+            },
+            status: vec![self.diag_settle.clone(), self.diag_command.clone()],
+        };
+        self.diagnostics.publish(msg).await;
+        self.diag_sent = Some(Instant::now());
+        self.diag_dirty = false;
+    }
+
+    fn set_settle(&mut self, level: u8, message: String, values: Vec<(&str, String)>) {
+        let hw = read(&self.settings).rig.name.clone();
+        self.diag_settle = publish::diagnostic(
+            level,
+            &format!("{}: settle", self.node_name),
+            message,
+            &hw,
+            values,
+        );
+        self.diag_dirty = true;
+    }
+
+    fn set_command(&mut self, level: u8, message: String, values: Vec<(&str, String)>) {
+        let hw = read(&self.settings).rig.name.clone();
+        self.diag_command = publish::diagnostic(
+            level,
+            &format!("{}: command", self.node_name),
+            message,
+            &hw,
+            values,
+        );
+        self.diag_dirty = true;
+    }
+
+    fn target_values(t: &Target) -> Vec<(&'static str, String)> {
+        vec![
+            ("source", t.source.to_string()),
+            ("seq", t.seq.to_string()),
+            ("hoist_length_m", format!("{}", t.command.hoist_length_m)),
+            ("drag_length_m", format!("{}", t.command.drag_length_m)),
+            (
+                "boom_azimuth_rad",
+                format!("{}", t.command.boom_azimuth_rad),
+            ),
+        ]
+    }
+
+    /// Handles one worker event.
+    pub async fn on_worker(&mut self, ev: WorkerEvent) {
+        match ev {
+            WorkerEvent::Settling { target, retarget } => {
+                tracing::debug!(
+                    "settling toward {:?} (seq {}, from {}{})",
+                    target.command,
+                    target.seq,
+                    target.source,
+                    if retarget { ", retargeted" } else { "" }
+                );
+                self.set_command(
+                    DiagnosticStatus::OK,
+                    format!("accepted from {}", target.source),
+                    Self::target_values(&target),
+                );
+                self.set_settle(
+                    DiagnosticStatus::OK,
+                    "settling".into(),
+                    Self::target_values(&target),
+                );
+            }
+            WorkerEvent::Transient {
+                target,
+                transient: _,
+                pose,
+                report,
+            } => {
+                let s = read(&self.settings);
+                let stamp = Time::now();
+                let state = publish::state(
+                    &target.command,
+                    Time::from_nanos(target.stamp_ns),
+                    &pose,
+                    &report,
+                    &s,
+                    stamp,
+                );
+                self.transient.publish(state).await;
+                self.tf.publish(publish::tf(&pose, &s, stamp)).await;
+            }
+            WorkerEvent::Settled {
+                target,
+                equilibrium: eq,
+            } => {
+                let s = read(&self.settings);
+                let stamp = Time::now();
+                let pose = &eq.pose;
+                let state = publish::state(
+                    &eq.command,
+                    Time::from_nanos(target.stamp_ns),
+                    pose,
+                    &eq.report,
+                    &s,
+                    stamp,
+                );
+                // `state` last: a client waiting on it finds the other topics already updated.
+                self.bucket_pose
+                    .publish(publish::bucket_pose(pose, &s, stamp))
+                    .await;
+                self.carry_angle
+                    .publish(Float64 {
+                        data: pose.carry_angle_rad,
+                    })
+                    .await;
+                for (name, value) in publish::tensions(pose) {
+                    match self.tensions.get(&name) {
+                        Some(p) => p.publish(Float64 { data: value }).await,
+                        None => {
+                            tracing::debug!("no tension topic for segment {name} (rig changed)")
+                        }
+                    }
+                }
+                let tf = publish::tf(pose, &s, stamp);
+                self.tf.publish(tf.clone()).await;
+                self.last_tf = Some(tf);
+                self.last_tf_sent = Instant::now();
+                self.markers
+                    .publish(publish::markers(pose, &s.rig, &s, stamp))
+                    .await;
+                self.state.publish(state).await;
+                self.settled_count += 1;
+                let c = &eq.command;
+                let r = &eq.report;
+                self.set_settle(
+                    DiagnosticStatus::OK,
+                    "at rest".into(),
+                    vec![
+                        ("hoist_length_m", format!("{}", c.hoist_length_m)),
+                        ("drag_length_m", format!("{}", c.drag_length_m)),
+                        ("boom_azimuth_rad", format!("{}", c.boom_azimuth_rad)),
+                        ("carry_angle_rad", format!("{}", pose.carry_angle_rad)),
+                        ("simulated_time_s", format!("{}", r.simulated_time_s)),
+                        ("wall_time_s", format!("{}", r.wall_time_s)),
+                        ("steps", r.steps.to_string()),
+                        ("preset", r.preset.clone()),
+                    ],
+                );
+                self.send_diagnostics().await;
+                let latency = target.accepted_at.elapsed().as_secs_f64();
+                self.rosout
+                    .log(
+                        Log::INFO,
+                        &format!(
+                            "at rest: hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad -> carry angle {:.2} deg, bucket at ({:.3}, {:.3}, {:.3}) m; settle {:.3} s simulated in {:.3} s wall ({:.3} s since the command)",
+                            c.hoist_length_m,
+                            c.drag_length_m,
+                            c.boom_azimuth_rad,
+                            pose.carry_angle_deg,
+                            pose.bucket.reference_point_m[0],
+                            pose.bucket.reference_point_m[1],
+                            pose.bucket.reference_point_m[2],
+                            r.simulated_time_s,
+                            r.wall_time_s,
+                            latency
+                        ),
+                    )
+                    .await;
+            }
+            WorkerEvent::NotConverged {
+                target,
+                equilibrium: eq,
+            } => {
+                let s = read(&self.settings);
+                let stamp = Time::now();
+                let state = publish::state(
+                    &eq.command,
+                    Time::from_nanos(target.stamp_ns),
+                    &eq.pose,
+                    &eq.report,
+                    &s,
+                    stamp,
+                );
+                let text = state.report.message.clone();
+                self.state.publish(state).await;
+                self.set_settle(DiagnosticStatus::ERROR, "not converged".into(), {
+                    let mut v = Self::target_values(&target);
+                    v.push(("report", text.clone()));
+                    v
+                });
+                self.send_diagnostics().await;
+                self.rosout
+                    .log(
+                        Log::WARN,
+                        &format!(
+                            "settle for hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad from {}: {text}",
+                            eq.command.hoist_length_m,
+                            eq.command.drag_length_m,
+                            eq.command.boom_azimuth_rad,
+                            target.source
+                        ),
+                    )
+                    .await;
+            }
+            WorkerEvent::Rejected { target, rejection } => {
+                self.rejected(&target.source, None, &rejection).await;
+                self.set_settle(
+                    DiagnosticStatus::OK,
+                    "at rest (last good state kept)".into(),
+                    vec![],
+                );
+                self.send_diagnostics().await;
+            }
+            WorkerEvent::Warning(msg) => self.rosout.log(Log::WARN, &msg).await,
+        }
+    }
+
+    /// Handles one subscription or service event.
+    pub async fn on_input(&mut self, ev: InputEvent) {
+        match ev {
+            InputEvent::Rejected {
+                source,
+                update,
+                rejection,
+            } => self.rejected(&source, Some(update), &rejection).await,
+            InputEvent::Log { level, msg } => self.rosout.log(level, &msg).await,
+        }
+    }
+
+    async fn rejected(
+        &mut self,
+        source: &str,
+        update: Option<CommandUpdate>,
+        rejection: &Rejection,
+    ) {
+        let msg = rejection.message(source);
+        let mut values: Vec<(&str, String)> = vec![("source", source.to_owned())];
+        match rejection {
+            Rejection::Invalid(e) => {
+                values.push(("field", e.field.to_owned()));
+                values.push(("value", format!("{}", e.value)));
+                values.push(("limit", e.problem.clone()));
+            }
+            Rejection::Unreachable { command, reason } => {
+                values.push(("hoist_length_m", format!("{}", command.hoist_length_m)));
+                values.push(("drag_length_m", format!("{}", command.drag_length_m)));
+                values.push(("boom_azimuth_rad", format!("{}", command.boom_azimuth_rad)));
+                values.push(("reason", reason.clone()));
+            }
+        }
+        if let Some(u) = update {
+            values.push(("update", format!("{u:?}")));
+        }
+        self.set_command(DiagnosticStatus::WARN, msg.clone(), values);
+        self.send_diagnostics().await;
+        self.rosout.log(Log::WARN, &msg).await;
+    }
+
+    /// The resolver the publishers were named with.
+    pub fn resolver(&self) -> &NameResolver {
+        &self.resolver
+    }
+
+    /// The tap point.
+    pub fn tap(&self) -> &TapPoint {
+        &self.tap
+    }
+}

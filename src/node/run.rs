@@ -1,0 +1,280 @@
+//! `dragline node`: startup, the event loop, and a clean shutdown on SIGINT or SIGTERM.
+//!
+//! Startup order: signal handlers (so an early Ctrl-C is still a clean exit), names from the
+//! ROS arguments, parameters, the DDS context from the environment, the node and its spinner
+//! (parameter services, discovery), the publishers, the worker (which starts the cold settle at
+//! `initial.*`), the subscriptions and the `~/settle` server. Then one loop on the main task
+//! turns worker and subscription events into publications and sends the timed ones.
+//!
+//! Shutdown: the loop ends at the signal, the worker thread stops after its current chunk
+//! (about a millisecond), service settles stop at their next check, the tasks are dropped, the
+//! node and the participant go. Well under a second; exit status 0.
+
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, RwLock};
+use std::time::Duration;
+
+use tokio::signal::unix::{signal, SignalKind};
+use tokio::sync::mpsc;
+
+use crate::node::context::{ContextError, RosEnvironment};
+use crate::node::engine::{dynamic_relaxation, EngineFactory};
+use crate::node::interface::{self, SERVICE_QOS};
+use crate::node::msgs::{settle_service_type_name, Log, SettleRequest, SettleResponse};
+use crate::node::names::{to_ros2_client_name, NameError};
+use crate::node::outputs::Outputs;
+use crate::node::params::{self, ParamsError};
+use crate::node::ros_args::{LogSeverity, RosArgs};
+use crate::node::service::SettleService;
+use crate::node::tap::TapPoint;
+use crate::node::worker::{Worker, WorkerError};
+use crate::node::{inputs, rosout};
+
+/// The node's own command-line options (the ROS ones come after `--ros-args`).
+#[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct NodeArgs {
+    /// Rig file (YAML); default: the embedded reference rig. Sets the `rig_file` parameter's
+    /// default (`-p rig_file:=...` wins).
+    #[cfg_attr(feature = "cli", arg(long, value_name = "FILE"))]
+    pub rig: Option<String>,
+    /// Artificial-load preset (`paper`, `project`, `none`); default: the rig's. Sets the
+    /// `preset` parameter's default.
+    #[cfg_attr(feature = "cli", arg(long, value_name = "NAME"))]
+    pub preset: Option<String>,
+}
+
+/// Why the node could not start or run.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    /// A node, namespace or topic name that ROS 2 would reject.
+    #[error("{0}")]
+    Name(#[from] NameError),
+    /// A parameter value that breaks its rule.
+    #[error("{0}")]
+    Params(#[from] ParamsError),
+    /// The ROS environment or the DDS participant.
+    #[error("{0}")]
+    Context(#[from] ContextError),
+    /// The worker.
+    #[error("{0}")]
+    Worker(#[from] WorkerError),
+    /// ros2-client refused to create an entity.
+    #[error("cannot create {what}: {reason}")]
+    Create {
+        /// The node, topic or service.
+        what: String,
+        /// ros2-client's message.
+        reason: String,
+    },
+    /// The async runtime or a signal handler.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+}
+
+impl NodeError {
+    /// A creation failure of `what`.
+    pub fn create(what: &str, e: impl std::fmt::Debug) -> NodeError {
+        NodeError::Create {
+            what: what.to_owned(),
+            reason: format!("{e:?}"),
+        }
+    }
+}
+
+/// Sets up logging to stderr: `RUST_LOG` if set, else `info` for this crate (or what
+/// `--ros-args --log-level` says for the node's logger) and `warn` for the DDS libraries.
+fn init_tracing(ros: &RosArgs, logger: &str) {
+    let level = match ros.log_level(logger) {
+        Some(LogSeverity::Debug) => "debug",
+        Some(LogSeverity::Warn) => "warn",
+        Some(LogSeverity::Error) | Some(LogSeverity::Fatal) => "error",
+        _ => "info",
+    };
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .filter(|v| !v.is_empty())
+        // RustDDS warns about every datagram over 1500 bytes, ros2-client about an unset
+        // ROS_DISTRO (there is no ROS installation here): neither is news.
+        .unwrap_or_else(|| {
+            format!(
+                "{level},rustdds=warn,rustdds::network::udp_sender=error,ros2_client=warn,\
+                 ros2_client::distributions=error"
+            )
+        });
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .with_target(false)
+        .try_init();
+}
+
+/// Runs the node until SIGINT or SIGTERM. The exit code: 0 after a clean shutdown, 2 for bad
+/// arguments, parameters or environment, 1 for anything else.
+pub fn main(args: &NodeArgs, ros: RosArgs) -> ExitCode {
+    let fqn = ros
+        .name_resolver(interface::NODE_NAME, interface::NAMESPACE)
+        .map(|r| r.fully_qualified_node_name())
+        .unwrap_or_default();
+    init_tracing(&ros, &rosout::logger_name(&fqn));
+    let runtime = match tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .thread_name("dragline-io")
+        .build()
+    {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("dragline node: cannot start the async runtime: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let result = runtime.block_on(run(args, &ros, dynamic_relaxation));
+    runtime.shutdown_timeout(Duration::from_millis(200));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("dragline node: {e}");
+            let code = match e {
+                NodeError::Name(_) | NodeError::Params(_) | NodeError::Context(_) => 2,
+                NodeError::Worker(WorkerError::Engine(_)) => 2,
+                _ => 1,
+            };
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// The node, with the settle method `factory`, until a signal.
+pub async fn run(args: &NodeArgs, ros: &RosArgs, factory: EngineFactory) -> Result<(), NodeError> {
+    let mut sigint = signal(SignalKind::interrupt())?;
+    let mut sigterm = signal(SignalKind::terminate())?;
+
+    let resolver = ros.name_resolver(interface::NODE_NAME, interface::NAMESPACE)?;
+    let fqn = resolver.fully_qualified_node_name();
+    let overrides = ros.parameter_overrides(&fqn);
+    let (settings, unknown) =
+        params::startup_settings(args.rig.as_deref(), args.preset.as_deref(), &overrides)?;
+    let settings = Arc::new(RwLock::new(settings));
+
+    let env = RosEnvironment::from_env()?;
+    for w in &env.warnings {
+        tracing::warn!("{w}");
+    }
+    let context = env.create_context()?;
+    let options = params::declare(
+        ros2_client::NodeOptions::new().enable_rosout(false),
+        &settings,
+        &overrides,
+    );
+    let mut node = context
+        .new_node(resolver.ros2_client_node_name()?, options)
+        .map_err(|e| NodeError::create(&fqn, e))?;
+    let spinner = node.spinner().map_err(|e| NodeError::create(&fqn, e))?;
+    let spin = tokio::spawn(async move {
+        if let Err(e) = spinner.spin().await {
+            tracing::error!("the ros2-client spinner stopped: {e:?}");
+        }
+    });
+
+    let tap = TapPoint::default();
+    let mut outputs = Outputs::create(
+        &mut node,
+        &resolver,
+        &settings,
+        &tap,
+        ros.rosout_logs != Some(false),
+    )?;
+    for name in unknown {
+        outputs
+            .rosout()
+            .log(
+                Log::WARN,
+                &format!("parameter override '{name}' ignored: not a parameter of {fqn}"),
+            )
+            .await;
+    }
+
+    let (worker_tx, mut worker_rx) = mpsc::channel(256);
+    let worker = Worker::spawn(Arc::clone(&settings), factory, worker_tx)?;
+    let (input_tx, mut input_rx) = mpsc::channel(256);
+    let mut tasks = inputs::spawn_all(&mut node, &resolver, &tap, &worker.handle(), &input_tx)?;
+
+    let service_name = resolver.resolve_service(interface::SETTLE_SERVICE)?;
+    let mapping = params::read(&settings).service_mapping;
+    let server = node
+        .create_server::<SettleRequest, SettleResponse>(
+            mapping.mapping(),
+            &to_ros2_client_name(&service_name)?,
+            &settle_service_type_name(),
+            SERVICE_QOS.ros2_client(),
+            SERVICE_QOS.ros2_client(),
+        )
+        .map_err(|e| NodeError::create(&service_name, e))?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let service = SettleService::new(
+        server,
+        &service_name,
+        worker.handle(),
+        Arc::clone(&settings),
+        tap.clone(),
+        input_tx.clone(),
+        Arc::clone(&stop),
+    );
+    tasks.push(tokio::spawn(service.serve()));
+
+    {
+        let s = params::read(&settings);
+        outputs
+            .rosout()
+            .log(
+                Log::INFO,
+                &format!(
+                    "{fqn} up on DDS domain {}: rig '{}' ({}), settling the startup command hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad; ~/settle uses the {} service mapping",
+                    env.domain_id,
+                    s.rig.name,
+                    if s.rig_file.is_empty() { "embedded reference rig" } else { s.rig_file.as_str() },
+                    s.initial.hoist_length_m,
+                    s.initial.drag_length_m,
+                    s.initial.boom_azimuth_rad,
+                    s.service_mapping.as_str(),
+                ),
+            )
+            .await;
+    }
+
+    let why = loop {
+        let deadline = tokio::time::Instant::from_std(outputs.next_deadline());
+        tokio::select! {
+            ev = worker_rx.recv() => match ev {
+                Some(ev) => outputs.on_worker(ev).await,
+                None => break "the settle thread ended",
+            },
+            Some(ev) = input_rx.recv() => outputs.on_input(ev).await,
+            _ = tokio::time::sleep_until(deadline) => outputs.on_timer().await,
+            _ = sigint.recv() => break "SIGINT",
+            _ = sigterm.recv() => break "SIGTERM",
+        }
+    };
+    tracing::info!("{why}: shutting down");
+    stop.store(true, Ordering::Relaxed);
+    // Closing the channel first: a worker waiting to hand over an event returns at once.
+    drop(worker_rx);
+    worker.shutdown();
+    for t in &tasks {
+        t.abort();
+    }
+    drop(outputs);
+    // Dropping the node tells the spinner to stop; give it a moment to do so.
+    drop(node);
+    if tokio::time::timeout(Duration::from_millis(200), spin)
+        .await
+        .is_err()
+    {
+        tracing::debug!("the spinner did not stop within 200 ms");
+    }
+    drop(context);
+    Ok(())
+}

@@ -1,0 +1,190 @@
+//! `~/settle` (`dragline_msgs/srv/Settle`): "where would the bucket be?". Each request is
+//! answered on a copy of the node's engine, taken from the worker between two chunks (so
+//! warm-started from the node's current state) and settled on a blocking thread; the node's
+//! own target, state and publications are untouched.
+//!
+//! `success` is true only for a converged, reachable equilibrium; otherwise `message` says why
+//! (the value and the limit for a bad request, the engine's reason for an unreachable one, the
+//! report for a settle that did not converge) and `state` holds the best state reached (empty
+//! for a request refused before any settle). At most [`MAX_CONCURRENT`] answers are computed at
+//! once; further requests wait their turn.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+use futures::StreamExt;
+use tokio::sync::{mpsc, Semaphore};
+
+use crate::node::engine::SettleEngine;
+use crate::node::interface::SERVICE_QOS;
+use crate::node::msgs::{SettleRequest, SettleResponse, Time};
+use crate::node::outputs::InputEvent;
+use crate::node::params::{read, SharedSettings};
+use crate::node::publish;
+use crate::node::tap::{Direction, TapPoint, TapTopic};
+use crate::node::worker::WorkerHandle;
+use crate::settle::Command;
+
+/// Service answers computed at the same time (each takes a core while it settles).
+pub const MAX_CONCURRENT: usize = 1;
+
+/// Steps between two looks at the stop flag.
+const STEPS_PER_CHECK: u32 = 256;
+
+/// The server and what answering needs.
+pub struct SettleService {
+    server: Arc<ros2_client::Server<SettleRequest, SettleResponse>>,
+    worker: WorkerHandle,
+    settings: SharedSettings,
+    tap: TapPoint,
+    request_topic: TapTopic,
+    response_topic: TapTopic,
+    events: mpsc::Sender<InputEvent>,
+    stop: Arc<AtomicBool>,
+    permits: Arc<Semaphore>,
+}
+
+impl SettleService {
+    /// Wraps a created server; `name` is the service's fully qualified name.
+    pub fn new(
+        server: ros2_client::Server<SettleRequest, SettleResponse>,
+        name: &str,
+        worker: WorkerHandle,
+        settings: SharedSettings,
+        tap: TapPoint,
+        events: mpsc::Sender<InputEvent>,
+        stop: Arc<AtomicBool>,
+    ) -> SettleService {
+        SettleService {
+            server: Arc::new(server),
+            worker,
+            settings,
+            tap,
+            request_topic: TapTopic::new::<SettleRequest>(name, SERVICE_QOS, Direction::Received),
+            response_topic: TapTopic::new::<SettleResponse>(
+                name,
+                SERVICE_QOS,
+                Direction::Published,
+            ),
+            events,
+            stop,
+            permits: Arc::new(Semaphore::new(MAX_CONCURRENT)),
+        }
+    }
+
+    /// Serves requests until the task is dropped.
+    pub async fn serve(self) {
+        let this = Arc::new(self);
+        let server = Arc::clone(&this.server);
+        let mut requests = server.receive_request_stream();
+        while let Some(r) = requests.next().await {
+            match r {
+                Ok((id, req)) => {
+                    this.tap.message(&this.request_topic, &req, None);
+                    let me = Arc::clone(&this);
+                    tokio::spawn(async move {
+                        let resp = me.answer(&req).await;
+                        me.tap.message(&me.response_topic, &resp, None);
+                        if let Err(e) = me.server.async_send_response(id, resp).await {
+                            me.log(
+                                crate::node::msgs::Log::WARN,
+                                format!("~/settle: cannot send the response: {e}"),
+                            )
+                            .await;
+                        }
+                    });
+                }
+                Err(e) => tracing::warn!("~/settle: bad request: {e}"),
+            }
+        }
+    }
+
+    async fn log(&self, level: u8, msg: String) {
+        let _ = self.events.send(InputEvent::Log { level, msg }).await;
+    }
+
+    async fn answer(&self, req: &SettleRequest) -> SettleResponse {
+        let cmd = Command {
+            hoist_length_m: req.hoist_length,
+            drag_length_m: req.drag_length,
+            boom_azimuth_rad: req.boom_azimuth,
+            payload: None,
+        };
+        let settings = read(&self.settings);
+        if let Err(e) = cmd.validate(&settings.rig.limits) {
+            return SettleResponse {
+                success: false,
+                message: format!("request refused: {e}"),
+                ..Default::default()
+            };
+        }
+        let Ok(_permit) = Arc::clone(&self.permits).acquire_owned().await else {
+            return refused("the node is shutting down");
+        };
+        let Ok(engine) = self.worker.snapshot().await else {
+            return refused("the node is shutting down");
+        };
+        let stop = Arc::clone(&self.stop);
+        let settled = tokio::task::spawn_blocking(move || settle_copy(engine, &cmd, &stop)).await;
+        let (mut engine, wall_time_s) = match settled {
+            Ok(Ok(x)) => x,
+            Ok(Err(reason)) => return refused(&reason),
+            Err(e) => return refused(&format!("the settle failed: {e}")),
+        };
+        let mut eq = engine.equilibrium();
+        eq.report.wall_time_s = wall_time_s;
+        let stamp = Time::now();
+        let state = publish::state(&eq.command, stamp, &eq.pose, &eq.report, &settings, stamp);
+        let (success, message) = match (&eq.unreachable, eq.report.converged) {
+            (Some(u), _) => (false, format!("unreachable: {}", u.reason)),
+            (None, false) => (false, state.report.message.clone()),
+            (None, true) => (
+                true,
+                format!(
+                    "carry angle {:.2} deg; {}",
+                    eq.pose.carry_angle_deg, state.report.message
+                ),
+            ),
+        };
+        self.log(
+            crate::node::msgs::Log::INFO,
+            format!(
+                "~/settle hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad: {message}",
+                cmd.hoist_length_m, cmd.drag_length_m, cmd.boom_azimuth_rad
+            ),
+        )
+        .await;
+        SettleResponse {
+            success,
+            message,
+            state,
+        }
+    }
+}
+
+fn refused(reason: &str) -> SettleResponse {
+    SettleResponse {
+        success: false,
+        message: reason.to_owned(),
+        ..Default::default()
+    }
+}
+
+/// Retargets the copy and settles it (on a blocking thread). Stops early when `stop` is set.
+fn settle_copy(
+    mut engine: Box<dyn SettleEngine>,
+    cmd: &Command,
+    stop: &AtomicBool,
+) -> Result<(Box<dyn SettleEngine>, f64), String> {
+    let t0 = Instant::now();
+    engine
+        .command(cmd)
+        .map_err(|e| format!("request refused: {e}"))?;
+    while !engine.advance(STEPS_PER_CHECK) {
+        if stop.load(Ordering::Relaxed) {
+            return Err("the node is shutting down".into());
+        }
+    }
+    Ok((engine, t0.elapsed().as_secs_f64()))
+}

@@ -1,0 +1,172 @@
+//! The one place every message the node receives or publishes passes through, so that a
+//! recorder (or a test probe, or a statistics counter) can be attached without touching the
+//! topics: [`Tap::on_message`] gets the topic's description, the two times and the CDR bytes
+//! as they are (or were) on the wire.
+//!
+//! The MCAP recorder attaches as it is: [`crate::record::RecorderHandle`] implements [`Tap`].
+//! Not tapped: what ros2-client handles itself (parameter services, `/parameter_events`,
+//! `ros_discovery_info`).
+
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use crate::node::interface::Qos;
+use crate::node::msgs::{to_cdr, RosType};
+use crate::record::{offered_qos_profiles_yaml, QosYamlStyle, RecorderHandle, TopicInfo};
+
+/// Which way a message went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Taken from a subscription or a service request.
+    Received,
+    /// Published, or sent as a service reply.
+    Published,
+}
+
+/// A tapped topic: the recorder's [`TopicInfo`] (name, `pkg/msg/Type`, `ros2msg` definition,
+/// offered QoS) and the direction.
+#[derive(Debug, Clone)]
+pub struct TapTopic {
+    /// What the recorder needs to know about the topic.
+    pub info: Arc<TopicInfo>,
+    /// Received or published.
+    pub direction: Direction,
+}
+
+impl TapTopic {
+    /// The description of fully qualified topic `topic` of type `T` with QoS `qos`.
+    pub fn new<T: RosType>(topic: &str, qos: Qos, direction: Direction) -> TapTopic {
+        TapTopic {
+            info: TopicInfo::new(
+                topic,
+                T::TYPE_NAME,
+                T::definition(),
+                offered_qos_profiles_yaml(&[qos.recorded()], QosYamlStyle::default()),
+            ),
+            direction,
+        }
+    }
+}
+
+/// A sink for every message of the node.
+pub trait Tap: Send + Sync {
+    /// One message: `cdr` with its 4-byte encapsulation header; `log_time_ns` when the node
+    /// received or sent it, `publish_time_ns` when its sender sent it (ns since the epoch).
+    fn on_message(&self, topic: &TapTopic, log_time_ns: u64, publish_time_ns: u64, cdr: &[u8]);
+}
+
+impl Tap for RecorderHandle {
+    fn on_message(&self, topic: &TapTopic, log_time_ns: u64, publish_time_ns: u64, cdr: &[u8]) {
+        // A full queue is counted in the recorder's status; the node never waits for the disk.
+        let _ = self.record(&topic.info, log_time_ns, publish_time_ns, cdr.to_vec());
+    }
+}
+
+/// The node's tap point: nothing attached by default, in which case no bytes are made.
+#[derive(Clone, Default)]
+pub struct TapPoint {
+    taps: Vec<Arc<dyn Tap>>,
+}
+
+impl std::fmt::Debug for TapPoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TapPoint")
+            .field("taps", &self.taps.len())
+            .finish()
+    }
+}
+
+impl TapPoint {
+    /// Attaches a tap.
+    pub fn attach(&mut self, tap: Arc<dyn Tap>) {
+        self.taps.push(tap);
+    }
+
+    /// Whether anything is attached.
+    pub fn is_active(&self) -> bool {
+        !self.taps.is_empty()
+    }
+
+    /// Passes one message to every tap (serialized once). `publish_time_ns`: the sender's time
+    /// when known (a received sample's source timestamp), else now.
+    pub fn message<M: Serialize>(&self, topic: &TapTopic, msg: &M, publish_time_ns: Option<u64>) {
+        if self.taps.is_empty() {
+            return;
+        }
+        let now = now_ns();
+        match to_cdr(msg) {
+            Ok(cdr) => {
+                for t in &self.taps {
+                    t.on_message(topic, now, publish_time_ns.unwrap_or(now), &cdr);
+                }
+            }
+            Err(e) => tracing::warn!(
+                "tap: cannot serialize a {} message: {e}",
+                topic.info.type_name
+            ),
+        }
+    }
+}
+
+/// The system clock in ns since the epoch.
+pub fn now_ns() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos() as u64)
+        .unwrap_or(0)
+}
+
+/// A publisher whose every message goes through the [`TapPoint`] first. A write that fails
+/// (would-block with a full window, a stopped participant) is logged and dropped: no
+/// publisher may hold up or crash the node.
+pub struct TappedPublisher<M: Serialize> {
+    publisher: ros2_client::Publisher<M>,
+    topic: TapTopic,
+    tap: TapPoint,
+}
+
+impl<M: Serialize + RosType> TappedPublisher<M> {
+    /// Creates the publisher on `node` for fully qualified topic `name`.
+    pub fn create(
+        node: &mut ros2_client::Node,
+        name: &str,
+        qos: Qos,
+        tap: &TapPoint,
+    ) -> Result<TappedPublisher<M>, crate::node::run::NodeError> {
+        let ros_name = crate::node::names::to_ros2_client_name(name)?;
+        let profile = qos.ros2_client();
+        let topic = node
+            .create_topic(&ros_name, M::message_type_name(), &profile)
+            .map_err(|e| crate::node::run::NodeError::create(name, e))?;
+        let publisher = node
+            .create_publisher::<M>(&topic, Some(profile))
+            .map_err(|e| crate::node::run::NodeError::create(name, e))?;
+        Ok(TappedPublisher {
+            publisher,
+            topic: TapTopic::new::<M>(name, qos, Direction::Published),
+            tap: tap.clone(),
+        })
+    }
+
+    /// The fully qualified topic name.
+    pub fn name(&self) -> &str {
+        &self.topic.info.topic
+    }
+
+    /// Taps and publishes `msg`.
+    pub async fn publish(&self, msg: M) {
+        self.tap.message(&self.topic, &msg, None);
+        if let Err(e) = self.publisher.async_publish(msg).await {
+            tracing::warn!("publish on {} failed, message dropped: {e}", self.name());
+        }
+    }
+
+    /// Taps and publishes `msg` without waiting (for threads outside the executor).
+    pub fn publish_now(&self, msg: M) {
+        self.tap.message(&self.topic, &msg, None);
+        if let Err(e) = self.publisher.publish(msg) {
+            tracing::warn!("publish on {} failed, message dropped: {e}", self.name());
+        }
+    }
+}
