@@ -1,0 +1,199 @@
+//! `dragline settle`: the equilibrium for commanded hoist and drag lengths.
+
+use super::common::{PayloadArgs, RigArgs};
+use super::units::{parse_angle, parse_length};
+use super::Failure;
+use clap::Args;
+use dragline::settle::{Command, Equilibrium, Simulator};
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Debug, Args)]
+pub struct SettleArgs {
+    /// Commanded hoist rope length from the drum (m, or `ft` suffix).
+    #[arg(long, value_parser = parse_length, allow_hyphen_values = true)]
+    pub hoist: f64,
+    /// Commanded drag rope length from the drum (m, or `ft` suffix).
+    #[arg(long, value_parser = parse_length, allow_hyphen_values = true)]
+    pub drag: f64,
+    /// Boom azimuth (rad, or `deg` suffix).
+    #[arg(long, default_value = "0", value_parser = parse_angle, allow_hyphen_values = true)]
+    pub azimuth: f64,
+    #[command(flatten)]
+    pub rig: RigArgs,
+    #[command(flatten)]
+    pub payload: PayloadArgs,
+    /// Print stable JSON (schema `dragline-settle/1`) instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The JSON document `dragline settle --json` prints.
+#[derive(Debug, Serialize)]
+pub struct SettleOutput<'a> {
+    pub schema: &'static str,
+    pub rig: String,
+    pub rig_name: &'a str,
+    /// "converged", "unreachable" or "not_converged".
+    pub status: &'static str,
+    pub message: Option<String>,
+    pub equilibrium: &'a Equilibrium,
+}
+
+/// Settle one command from a cold start; report wall time.
+pub fn solve(args: &RigArgs, cmd: &Command) -> Result<Equilibrium, Failure> {
+    let (rig, preset) = args.load()?;
+    cmd.validate(&rig.limits)
+        .map_err(|e| Failure::input(format!("bad command: {e}")))?;
+    let t0 = Instant::now();
+    let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
+    sim.settle();
+    let mut eq = sim.equilibrium();
+    eq.report.wall_time_s = t0.elapsed().as_secs_f64();
+    Ok(eq)
+}
+
+pub fn run(a: &SettleArgs) -> Result<(), Failure> {
+    let (rig, _) = a.rig.load()?;
+    let cmd = Command {
+        hoist_length_m: a.hoist,
+        drag_length_m: a.drag,
+        boom_azimuth_rad: a.azimuth,
+        payload: a.payload.payload(&rig)?,
+    };
+    let eq = solve(&a.rig, &cmd)?;
+    let (status, message, failure) = if !eq.report.converged {
+        let m = format!(
+            "the settle did not converge ({:?} after {:.2} s simulated; final speed {:.2e} m/s, residual {:.2e} of weight): the pose below is NOT an equilibrium",
+            eq.report.outcome, eq.report.simulated_time_s, eq.report.motion.max_speed_m_s, eq.report.motion.force_residual
+        );
+        (
+            "not_converged",
+            Some(m.clone()),
+            Some(Failure::not_converged(m)),
+        )
+    } else if let Some(u) = &eq.unreachable {
+        let m = format!("command refused: {}", u.reason);
+        ("unreachable", Some(m.clone()), Some(Failure::refused(m)))
+    } else {
+        ("converged", None, None)
+    };
+    if a.json {
+        let out = SettleOutput {
+            schema: "dragline-settle/1",
+            rig: a.rig.source(),
+            rig_name: &rig.name,
+            status,
+            message,
+            equilibrium: &eq,
+        };
+        let text = serde_json::to_string_pretty(&out).map_err(|e| Failure::other(e.to_string()))?;
+        println!("{text}");
+    } else if failure.is_none() || status == "not_converged" {
+        print_human(&a.rig.source(), &eq);
+    }
+    match failure {
+        Some(f) => Err(f),
+        None => Ok(()),
+    }
+}
+
+fn deg(r: f64) -> f64 {
+    r.to_degrees()
+}
+
+/// The human-readable report.
+pub fn print_human(source: &str, eq: &Equilibrium) {
+    let c = &eq.command;
+    let r = &eq.report;
+    println!(
+        "dragline settle: hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad, payload {:.3} kg  [{source}, preset {}]",
+        c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad, eq.payload.mass_kg, r.preset
+    );
+    let state = if r.converged {
+        "converged (at rest, f_T = 0)"
+    } else {
+        "NOT CONVERGED"
+    };
+    println!(
+        "settle:  {state}: {:.3} s simulated, {} RK4 steps of {:.2} us (limited by {}), wall {:.3} s",
+        r.simulated_time_s,
+        r.steps,
+        r.time_step.dt_s * 1e6,
+        r.time_step.limited_by,
+        r.wall_time_s
+    );
+    println!(
+        "         final max speed {:.2e} m/s, angular rate {:.2e} rad/s, force residual {:.2e} of weight",
+        r.motion.max_speed_m_s, r.motion.max_angular_rate_rad_s, r.motion.force_residual
+    );
+    let p = &eq.pose;
+    let b = &p.bucket;
+    println!(
+        "bucket:  CG              ({:9.5}, {:9.5}, {:9.5}) m",
+        b.cg_m[0], b.cg_m[1], b.cg_m[2]
+    );
+    println!(
+        "         reference point ({:9.5}, {:9.5}, {:9.5}) m",
+        b.reference_point_m[0], b.reference_point_m[1], b.reference_point_m[2]
+    );
+    let q = b.quaternion_wxyz;
+    println!(
+        "         quaternion (w, x, y, z) ({:.6}, {:.6}, {:.6}, {:.6})",
+        q[0], q[1], q[2], q[3]
+    );
+    println!(
+        "         pitch {:.3} deg, roll {:.3} deg, yaw {:.3} deg; carry angle {:.3} deg (lip up positive)",
+        deg(b.attitude.pitch_rad),
+        deg(b.attitude.roll_rad),
+        deg(b.attitude.yaw_rad),
+        p.carry_angle_deg
+    );
+    println!(
+        "bodies:  {:<14} {:>30}  {:>26}",
+        "", "reference point (m)", "pitch/roll/yaw (deg)"
+    );
+    for body in &p.bodies {
+        let x = body.reference_point_m;
+        println!(
+            "         {:<14} ({:8.4}, {:8.4}, {:8.4})  {:8.3} {:8.3} {:8.3}",
+            body.name,
+            x[0],
+            x[1],
+            x[2],
+            deg(body.attitude.pitch_rad),
+            deg(body.attitude.roll_rad),
+            deg(body.attitude.yaw_rad)
+        );
+    }
+    println!(
+        "ropes:   {:<24} {:>10} {:>10} {:>10}  {}",
+        "segment", "T from (N)", "T to (N)", "T max (N)", "state"
+    );
+    for s in &p.segments {
+        let state = if s.slack {
+            "SLACK element"
+        } else if s.sagging {
+            "taut, sagging (lowest tension < own weight)"
+        } else {
+            "taut"
+        };
+        println!(
+            "         {:<24} {:10.4} {:10.4} {:10.4}  {state}",
+            s.name, s.tension_start_n, s.tension_end_n, s.tension_max_n
+        );
+    }
+    for m in &p.machine {
+        println!(
+            "machine: {:<12} pulled with ({:9.4}, {:9.4}, {:9.4}) N",
+            m.name, m.force_n[0], m.force_n[1], m.force_n[2]
+        );
+    }
+    println!(
+        "balance: weight {:.4} N; vertical pull - weight = {:.2e} of weight, horizontal pull = {:.2e} of weight",
+        p.balance.total_weight_n, p.balance.vertical_error, p.balance.horizontal_error
+    );
+    if let Some(u) = &eq.unreachable {
+        println!("REFUSED: {}", u.reason);
+    }
+}

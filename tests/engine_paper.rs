@@ -1,0 +1,148 @@
+//! The paper's example manoeuvre on the reference rig (MODEL.md §8): hoist 26.25 ft held, drag
+//! 15.1 → 13.1 ft by 0.5 ft, each move in 1 s then held 10 s.
+
+use dragline::rig::reference_rig;
+use dragline::settle::maneuver::{
+    paper_start, run_paper, HoldResult, PAPER_CARRY_DEG, PAPER_DRAG_M,
+};
+use dragline::settle::{find_preset, Simulator};
+
+/// Run the manoeuvre with `preset` (`None`: the rig's default), from a state settled with the
+/// default preset. Returns the initial hold and the four after it.
+fn run(preset: Option<&str>) -> (HoldResult, Vec<HoldResult>) {
+    let rig = reference_rig();
+    let chosen = find_preset(&rig, preset).expect("preset");
+    let mut sim = Simulator::with_preset_name(rig, None, &paper_start()).expect("simulator");
+    let first = sim.settle();
+    assert!(first.converged, "initial settle: {first:?}");
+    let eq = sim.equilibrium();
+    let start = HoldResult {
+        drag_m: PAPER_DRAG_M[0],
+        carry_deg: eq.pose.carry_angle_deg,
+        bucket_cg_m: eq.pose.bucket.cg_m,
+        time_to_rest_s: first.time_to_rest_after_move_s,
+        at_rest_at_end: true,
+        max_lateral_m: eq.pose.bucket.cg_m[1].abs(),
+        min_tension_n: eq
+            .pose
+            .segments
+            .iter()
+            .map(|s| s.tension_min_n)
+            .fold(f64::INFINITY, f64::min),
+    };
+    sim.set_preset(chosen);
+    let holds = run_paper(&mut sim, 1.0, |_, _| {}).expect("manoeuvre");
+    (start, holds)
+}
+
+fn boom_distance(cg: &[f64; 3]) -> f64 {
+    let boom = reference_rig().machine.points[0].position_m;
+    ((cg[0] - boom.x).powi(2) + (cg[1] - boom.y).powi(2) + (cg[2] - boom.z).powi(2)).sqrt()
+}
+
+fn table(name: &str, start: &HoldResult, holds: &[HoldResult]) {
+    println!("{name}: drag (ft), carry (deg), paper (deg), CG x, z (m), |CG - boom point| (m), rest after move");
+    for (i, h) in std::iter::once(start).chain(holds).enumerate() {
+        println!(
+            "  {:5.2}  {:8.2}  {:5.0}  {:.4}, {:.4}  {:.4}  {:?}",
+            h.drag_m / 0.3048,
+            h.carry_deg,
+            PAPER_CARRY_DEG[i],
+            h.bucket_cg_m[0],
+            h.bucket_cg_m[2],
+            boom_distance(&h.bucket_cg_m),
+            h.time_to_rest_s
+        );
+    }
+}
+
+/// With the project's default preset: lip down at the longest drag, carry rising
+/// monotonically, the bucket closer to the boom point at every step, lateral offset < 1 cm,
+/// every rope taut, and at rest (strict criterion, f_T = 0) within each hold.
+#[test]
+fn default_preset_follows_the_paper() {
+    let (start, holds) = run(None);
+    table("project preset", &start, &holds);
+    assert!(
+        start.carry_deg < -45.0,
+        "lip down at 15.1 ft: {}",
+        start.carry_deg
+    );
+    let all: Vec<&HoldResult> = std::iter::once(&start).chain(&holds).collect();
+    for w in all.windows(2) {
+        assert!(
+            w[1].carry_deg > w[0].carry_deg + 1.0,
+            "carry must rise: {} then {}",
+            w[0].carry_deg,
+            w[1].carry_deg
+        );
+        assert!(
+            boom_distance(&w[1].bucket_cg_m) < boom_distance(&w[0].bucket_cg_m),
+            "the bucket must move toward the boom point"
+        );
+        assert!(
+            w[1].bucket_cg_m[0] < w[0].bucket_cg_m[0],
+            "the bucket CG must move in toward the machine"
+        );
+    }
+    for h in &all {
+        assert!(
+            h.max_lateral_m < 0.01,
+            "lateral offset {} m",
+            h.max_lateral_m
+        );
+        assert!(
+            h.min_tension_n > 0.0,
+            "a rope went slack: min tension {} N",
+            h.min_tension_n
+        );
+    }
+    // Measured 3.6-6.6 s (see README: no linear damping beats the slowest pendulum mode,
+    // ~2.6-3.7 rad/s here). The aim is 3 s; this pins what the preset reaches. (After
+    // the accepted rest the hold goes on at f_T = 0, undamped: a residual just under the
+    // bound may beat back above it, and the controller then damps again.)
+    for h in &holds {
+        let t = h.time_to_rest_s.expect("at rest within the hold");
+        assert!(t < 8.0, "time to rest after the move {t} s");
+    }
+}
+
+/// The paper's headline, at the resolution its Table 3 preset reaches: before each 10 s hold
+/// ends the bucket is within 1.5 mm and 0.2 deg of the equilibrium with Table 3's loads, and
+/// without artificial loads it is still swinging (off by more than 3 mm or 0.3 deg, and not at
+/// rest by the strict criterion). Table 3's friction floors (0.168 N on the bucket, 2e-3 of the
+/// rig weight) hold the bucket off the strict 1e-6 residual, so the strict criterion is not
+/// reached with them (reported, not hidden: see README).
+#[test]
+fn table3_settles_within_the_hold_and_no_load_does_not() {
+    let (s0, reference) = run(None);
+    let (s1, paper) = run(Some("paper"));
+    let (s2, none) = run(Some("none"));
+    table("paper Table 3", &s1, &paper);
+    table("no artificial load", &s2, &none);
+    let _ = (s0, s1, s2);
+    for ((r, p), n) in reference.iter().zip(&paper).zip(&none) {
+        let dist = |a: &HoldResult| {
+            ((a.bucket_cg_m[0] - r.bucket_cg_m[0]).powi(2)
+                + (a.bucket_cg_m[2] - r.bucket_cg_m[2]).powi(2))
+            .sqrt()
+        };
+        let dp = dist(p);
+        let ap = (p.carry_deg - r.carry_deg).abs();
+        let dn = dist(n);
+        let an = (n.carry_deg - r.carry_deg).abs();
+        println!("drag {:.4} m: Table 3 off by {dp:.2e} m, {ap:.3} deg; none off by {dn:.2e} m, {an:.3} deg", r.drag_m);
+        assert!(
+            dp < 1.5e-3 && ap < 0.2,
+            "Table 3 not settled at the end of the hold: {dp} m, {ap} deg"
+        );
+        assert!(
+            dn > 3e-3 || an > 0.3,
+            "no-load case settled, contrary to the paper: {dn} m, {an} deg"
+        );
+        assert!(
+            n.time_to_rest_s.is_none() && !n.at_rest_at_end,
+            "no-load case at rest"
+        );
+    }
+}
