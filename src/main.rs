@@ -1,1 +1,44 @@
-fn main() {}
+//! `dragline`: the equilibrium engine's command line (and, with no subcommand, the ROS 2 node).
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Static equilibrium of a dragline excavator's bucket and rigging.
+#[derive(Debug, Parser)]
+#[command(name = "dragline", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Cmd>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Cmd {
+    /// Settle one command and print the equilibrium: bucket pose, carry angle, rope tensions.
+    Settle(cli::settle::SettleArgs),
+    /// Run a manoeuvre and write its time history (CSV).
+    Maneuver(cli::maneuver::ManeuverArgs),
+    /// Run the ROS 2 node (also what `dragline` with no subcommand does). ROS arguments go
+    /// after `--ros-args`: `-r __ns:=/NS`, `-r __node:=NAME`, `-r from:=to`, `-p name:=value`,
+    /// `--params-file FILE`.
+    Node(dragline::node::NodeArgs),
+}
+
+fn main() -> ExitCode {
+    // `--ros-args ... [--]` blocks (a launch file always appends one) never reach clap.
+    let (argv, ros) = match dragline::node::ros_args::RosArgs::from_argv(std::env::args()) {
+        Ok(split) => split,
+        Err(e) => {
+            eprintln!("dragline: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let args = Cli::parse_from(argv);
+    match args.command {
+        Some(Cmd::Settle(a)) => cli::exit(cli::settle::run(&a)),
+        Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),
+        Some(Cmd::Node(a)) => dragline::node::run::main(&a, ros),
+        None => dragline::node::run::main(&dragline::node::NodeArgs::default(), ros),
+    }
+}

@@ -59,16 +59,16 @@ pub fn report_text(r: &SettleReport) -> String {
             r.simulated_time_s, r.steps, r.preset, m.max_speed_m_s, m.force_residual
         ),
         Outcome::InProgress => format!(
-            "settling: {:.3} s simulated, {} steps; speed {:.2e} m/s, residual {:.2e} of weight",
-            r.simulated_time_s, r.steps, m.max_speed_m_s, m.force_residual
+            "settling: {:.3} s simulated, {} steps, preset {}; speed {:.2e} m/s, residual {:.2e} of weight",
+            r.simulated_time_s, r.steps, r.preset, m.max_speed_m_s, m.force_residual
         ),
         Outcome::Timeout => format!(
-            "NOT CONVERGED: not at rest after {:.3} s simulated (settle.max_time); final speed {:.2e} m/s, angular rate {:.2e} rad/s, residual {:.2e} of weight",
-            r.simulated_time_s, m.max_speed_m_s, m.max_angular_rate_rad_s, m.force_residual
+            "NOT CONVERGED: not at rest after {:.3} s simulated (settle.max_time), preset {}; final speed {:.2e} m/s, angular rate {:.2e} rad/s, residual {:.2e} of weight",
+            r.simulated_time_s, r.preset, m.max_speed_m_s, m.max_angular_rate_rad_s, m.force_residual
         ),
         Outcome::Diverged => format!(
-            "NOT CONVERGED: the state diverged after {:.3} s simulated; back to the last good state",
-            r.simulated_time_s
+            "NOT CONVERGED: the state diverged after {:.3} s simulated, preset {}; back to the last good state",
+            r.simulated_time_s, r.preset
         ),
     }
 }

@@ -1,0 +1,169 @@
+//! Bad commands against the real node: NaN, infinite, negative and out-of-range values on the
+//! single-length topics and on `command`, and a command whose settled state the rig cannot take
+//! (the bucket below the ground). Each is rejected with a `/rosout` warning and a
+//! `/diagnostics` entry naming the value and the limit; the node keeps its last good state (no
+//! new `state`, the next single-length command composes with the last good lengths) and keeps
+//! running.
+//!
+//! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
+#![cfg(feature = "node")]
+
+#[path = "node_common.rs"]
+mod common;
+
+use std::time::Duration;
+
+use common::*;
+use dragline::node::msgs::{
+    Command as CommandMsg, DiagnosticArray, EquilibriumState, Float64, Log,
+};
+
+const T: Duration = Duration::from_secs(60);
+
+fn near(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-9
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn bad_commands_are_rejected_and_the_last_good_state_kept() {
+    if !preflight("node_bad_commands", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 45;
+    let mut node = NodeProcess::start(domain, &[]);
+    let mut peer = Peer::new(domain, "bad_sender");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let rosout = peer.rosout();
+    let diagnostics = peer.latched::<DiagnosticArray>("/diagnostics");
+    let s0 = wait_for(&state, T, |s| s.report.converged)
+        .await
+        .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
+
+    let hoist = peer.publisher::<Float64>("/dragline/hoist_length_cmd");
+    let drag = peer.publisher::<Float64>("/dragline/drag_length_cmd");
+    let azimuth = peer.publisher::<Float64>("/dragline/boom_azimuth_cmd");
+    let command = peer.publisher::<CommandMsg>("/dragline/command");
+
+    // (publisher, value, what the warning must name: field, value, limit)
+    let cases: Vec<(&ros2_client::Publisher<Float64>, f64, [&str; 3])> = vec![
+        (&drag, f64::NAN, ["drag_length", "NaN", "not a number"]),
+        (&drag, -1.0, ["drag_length", "-1", "[1.2, 6.1]"]),
+        (&hoist, 100.0, ["hoist_length", "100", "[7.2, 10.4]"]),
+        (&azimuth, f64::INFINITY, ["boom_azimuth", "inf", "infinite"]),
+        (&hoist, 3.0, ["hoist_length", "3", "[7.2, 10.4]"]),
+    ];
+    for (p, v, names) in cases {
+        peer.publish_matched(p, Float64 { data: v }, T).await;
+        let warn = wait_for(&rosout, T, |l: &Log| {
+            l.level == Log::WARN && names.iter().all(|n| l.msg.contains(n))
+        })
+        .await
+        .unwrap_or_else(|| {
+            panic!(
+                "no /rosout warning naming {names:?}:\n{}",
+                node.stderr_text()
+            )
+        });
+        assert_eq!(warn.name, "dragline.dragline_equilibrium");
+        assert!(warn.msg.contains("rejected"), "{}", warn.msg);
+        let diag = wait_for(&diagnostics, T, |d| {
+            d.status.iter().any(|s| {
+                s.name == "dragline_equilibrium: command"
+                    && s.level == 1
+                    && s.values
+                        .iter()
+                        .any(|kv| kv.key == "field" && kv.value == names[0])
+                    && s.values
+                        .iter()
+                        .any(|kv| kv.key == "limit" && kv.value.contains(names[2]))
+            })
+        })
+        .await;
+        assert!(diag.is_some(), "no diagnostics entry for {names:?}");
+    }
+    // The full command: one bad field rejects all three.
+    peer.publish_matched(
+        &command,
+        CommandMsg {
+            hoist_length: 8.0,
+            drag_length: f64::NAN,
+            boom_azimuth: 0.0,
+            ..Default::default()
+        },
+        T,
+    )
+    .await;
+    let warn = wait_for(&rosout, T, |l: &Log| {
+        l.level == Log::WARN && l.msg.contains("/dragline/command") && l.msg.contains("NaN")
+    })
+    .await;
+    assert!(warn.is_some(), "no warning for the bad full command");
+
+    // Nothing was settled, nothing published, the node still runs.
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    assert!(
+        drain(&state).is_empty(),
+        "a rejected command produced a state"
+    );
+    assert!(node.running(), "{}", node.stderr_text());
+
+    // A command within the limits whose settled bucket would be below the ground.
+    peer.publish_matched(
+        &command,
+        CommandMsg {
+            hoist_length: 9.6,
+            drag_length: s0.command.drag_length,
+            boom_azimuth: 0.0,
+            ..Default::default()
+        },
+        T,
+    )
+    .await;
+    let warn = wait_for(&rosout, Duration::from_secs(120), |l: &Log| {
+        l.level == Log::WARN && l.msg.contains("below the ground")
+    })
+    .await
+    .unwrap_or_else(|| panic!("no 'below the ground' warning:\n{}", node.stderr_text()));
+    assert!(warn.msg.contains("9.6"), "{}", warn.msg);
+    assert!(
+        drain(&state)
+            .iter()
+            .all(|s| !near(s.command.hoist_length, 9.6)),
+        "an unreachable command must not become a state"
+    );
+    let diag = wait_for(&diagnostics, T, |d| {
+        d.status.iter().any(|s| {
+            s.name == "dragline_equilibrium: command"
+                && s.level == 1
+                && s.values
+                    .iter()
+                    .any(|kv| kv.key == "reason" && kv.value.contains("ground"))
+        })
+    })
+    .await;
+    assert!(
+        diag.is_some(),
+        "no diagnostics entry for the unreachable command"
+    );
+
+    // The last good state is where the node went back to: a drag command keeps its hoist.
+    let d = 4.45;
+    peer.publish_matched(&drag, Float64 { data: d }, T).await;
+    let s1 = wait_for(&state, T, |s| near(s.command.drag_length, d))
+        .await
+        .unwrap_or_else(|| panic!("no state after the rejections:\n{}", node.stderr_text()));
+    assert!(s1.report.converged, "{}", s1.report.message);
+    assert!(
+        near(s1.command.hoist_length, s0.command.hoist_length),
+        "the hoist went back to the last good {} m, not {} m",
+        s0.command.hoist_length,
+        s1.command.hoist_length
+    );
+    assert!(node.running());
+    assert!(
+        !node.stderr_text().contains("panicked"),
+        "{}",
+        node.stderr_text()
+    );
+}

@@ -1,0 +1,465 @@
+//! Shared harness of the node integration tests (`tests/node_*.rs` include it with
+//! `#[path = "node_common.rs"] mod common;`; built on its own it has no tests).
+//!
+//! - [`preflight`]: refuses to open DDS outside a loopback-only network namespace
+//!   (`.ci/netns-run`), and checks the Cyclone DDS Python binding when a test needs it. Outside
+//!   CI it skips with a message; with `CI` set it fails with that message.
+//! - [`NodeProcess`]: the real binary (`target/release/dragline`, as `cargo build --release`
+//!   builds it; `cargo test --release` builds the same file), its stderr collected, killed on
+//!   drop; signals, exit time, VmRSS.
+//! - [`Peer`]: a ros2-client node in the test process with helpers to publish commands and wait
+//!   for the node's latched outputs.
+//! - [`PyPeer`]: a Python script (Cyclone DDS) whose stdout lines are JSON.
+#![cfg(feature = "node")]
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::mpsc::{self, Receiver};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use dragline::node::context::RosEnvironment;
+use dragline::node::interface::{Qos, COMMAND_QOS, LATCHED_QOS, ROSOUT_QOS};
+use dragline::node::msgs::RosType;
+use dragline::node::names::to_ros2_client_name;
+use ros2_client::{Context, Node, NodeName, NodeOptions, Publisher, Subscription};
+use serde_json::Value;
+
+pub fn in_ci() -> bool {
+    std::env::var_os("CI").is_some_and(|v| !v.is_empty())
+}
+
+/// Interfaces of this process's network namespace (/proc/net/dev is per namespace).
+pub fn interfaces() -> Vec<String> {
+    std::fs::read_to_string("/proc/net/dev")
+        .unwrap_or_default()
+        .lines()
+        .skip(2)
+        .filter_map(|l| l.split(':').next())
+        .map(|s| s.trim().to_owned())
+        .collect()
+}
+
+fn skip_or_fail(msg: String) -> bool {
+    if in_ci() {
+        panic!("{msg}");
+    }
+    eprintln!("SKIPPED {msg}");
+    false
+}
+
+/// `true` when it is safe (and, with `cyclone`, possible) to run; `false` to skip outside CI.
+/// Panics under CI.
+pub fn preflight(test: &str, cyclone: bool) -> bool {
+    let ifaces = interfaces();
+    if ifaces != ["lo"] {
+        return skip_or_fail(format!(
+            "{test}: not inside a loopback-only network namespace (interfaces: {ifaces:?}); \
+             refusing to open DDS. Run: .ci/netns-run cargo test --release --test {test}"
+        ));
+    }
+    if !std::path::Path::new(env!("CARGO_BIN_EXE_dragline")).exists() {
+        return skip_or_fail(format!(
+            "{test}: {} is missing (cargo build --release)",
+            env!("CARGO_BIN_EXE_dragline")
+        ));
+    }
+    if cyclone {
+        let ok = Command::new("python3")
+            .args(["-c", "import cyclonedds.domain, cyclonedds.idl"])
+            .status()
+            .is_ok_and(|s| s.success());
+        if !ok {
+            return skip_or_fail(format!(
+                "{test}: the Cyclone DDS Python binding is not importable by python3 \
+                 (pip install cyclonedds)"
+            ));
+        }
+    }
+    true
+}
+
+static BUSY: AtomicBool = AtomicBool::new(false);
+
+/// Held by the running test of a file (see [`serial`]).
+pub struct Serial;
+
+impl Drop for Serial {
+    fn drop(&mut self) {
+        BUSY.store(false, Ordering::Release);
+    }
+}
+
+/// Tests of one file run one at a time: each runs a node that settles on a core, and timings
+/// are part of what they check. (Each tokio test has its own runtime on its own thread, so a
+/// plain flag is enough; it is released even when the test panics.)
+pub fn serial() -> Serial {
+    while BUSY
+        .compare_exchange(false, true, Ordering::AcqRel, Ordering::Acquire)
+        .is_err()
+    {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Serial
+}
+
+/// The node binary running in a child process.
+pub struct NodeProcess {
+    pub child: Child,
+    pub domain: u16,
+    stderr: Arc<Mutex<Vec<String>>>,
+}
+
+impl NodeProcess {
+    /// `dragline ARGS...` with `ROS_DOMAIN_ID=domain`.
+    pub fn start(domain: u16, args: &[&str]) -> NodeProcess {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dragline"))
+            .args(args)
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .env_remove("RUST_LOG")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start target/release/dragline");
+        let err = child.stderr.take().expect("piped stderr");
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&lines);
+        std::thread::spawn(move || {
+            for line in BufReader::new(err).lines().map_while(Result::ok) {
+                sink.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+            }
+        });
+        NodeProcess {
+            child,
+            domain,
+            stderr: lines,
+        }
+    }
+
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Everything the node wrote to stderr so far.
+    pub fn stderr(&self) -> Vec<String> {
+        self.stderr
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
+    }
+
+    pub fn stderr_text(&self) -> String {
+        self.stderr().join("\n")
+    }
+
+    /// Waits until a stderr line contains `needle`.
+    pub fn wait_stderr(&self, needle: &str, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        while Instant::now() < end {
+            if self.stderr().iter().any(|l| l.contains(needle)) {
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        false
+    }
+
+    /// Number of stderr lines containing `needle`.
+    pub fn count_stderr(&self, needle: &str) -> usize {
+        self.stderr().iter().filter(|l| l.contains(needle)).count()
+    }
+
+    pub fn running(&mut self) -> bool {
+        matches!(self.child.try_wait(), Ok(None))
+    }
+
+    /// Sends `sig` (`INT`, `TERM`, ...).
+    pub fn signal(&self, sig: &str) {
+        let ok = Command::new("kill")
+            .arg(format!("-{sig}"))
+            .arg(self.pid().to_string())
+            .status()
+            .is_ok_and(|s| s.success());
+        assert!(ok, "kill -{sig} {} failed", self.pid());
+    }
+
+    /// Waits for the process to exit.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        let end = Instant::now() + timeout;
+        while Instant::now() < end {
+            if let Ok(Some(s)) = self.child.try_wait() {
+                return Some(s);
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        None
+    }
+
+    /// Resident set size, kB (from /proc/PID/status).
+    pub fn vm_rss_kb(&self) -> u64 {
+        let status =
+            std::fs::read_to_string(format!("/proc/{}/status", self.pid())).unwrap_or_default();
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix("VmRSS:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .unwrap_or(0)
+    }
+}
+
+impl Drop for NodeProcess {
+    fn drop(&mut self) {
+        if self.running() {
+            let _ = self.child.kill();
+        }
+        let _ = self.child.wait();
+        if std::thread::panicking() {
+            eprintln!(
+                "---- node stderr (domain {}) ----\n{}",
+                self.domain,
+                self.stderr_text()
+            );
+        }
+    }
+}
+
+/// A ros2-client context for `domain` (as `ROS_DOMAIN_ID=domain` would give).
+pub fn context(domain: u16) -> Context {
+    let d = domain.to_string();
+    RosEnvironment::from_vars(|k| (k == "ROS_DOMAIN_ID").then(|| d.clone()))
+        .expect("environment")
+        .create_context()
+        .expect("DDS context")
+}
+
+/// A ros2-client node in the test process, spinner running.
+pub struct Peer {
+    pub ctx: Context,
+    pub node: Node,
+}
+
+impl Peer {
+    pub fn new(domain: u16, name: &str) -> Peer {
+        let ctx = context(domain);
+        let mut node = ctx
+            .new_node(
+                NodeName::new("/test", name).expect("node name"),
+                NodeOptions::new().enable_rosout(false),
+            )
+            .expect("node");
+        let spinner = node.spinner().expect("spinner");
+        tokio::spawn(async move {
+            if let Err(e) = spinner.spin().await {
+                eprintln!("spinner stopped: {e:?}");
+            }
+        });
+        Peer { ctx, node }
+    }
+
+    fn topic<M: RosType>(&mut self, name: &str, qos: Qos) -> rustdds::Topic {
+        self.node
+            .create_topic(
+                &to_ros2_client_name(name).expect("name"),
+                M::message_type_name(),
+                &qos.ros2_client(),
+            )
+            .expect("topic")
+    }
+
+    pub fn publisher<M: RosType + serde::Serialize>(&mut self, name: &str) -> Publisher<M> {
+        let t = self.topic::<M>(name, COMMAND_QOS);
+        self.node
+            .create_publisher::<M>(&t, Some(COMMAND_QOS.ros2_client()))
+            .expect("publisher")
+    }
+
+    /// A subscription asking for `qos` (latched outputs: [`LATCHED_QOS`]).
+    pub fn subscription<M: RosType + serde::de::DeserializeOwned>(
+        &mut self,
+        name: &str,
+        qos: Qos,
+    ) -> Subscription<M> {
+        let t = self.topic::<M>(name, qos);
+        self.node
+            .create_subscription::<M>(&t, Some(qos.ros2_client()))
+            .expect("subscription")
+    }
+
+    pub fn latched<M: RosType + serde::de::DeserializeOwned>(
+        &mut self,
+        name: &str,
+    ) -> Subscription<M> {
+        self.subscription(name, LATCHED_QOS)
+    }
+
+    pub fn rosout(&mut self) -> Subscription<dragline::node::msgs::Log> {
+        self.subscription("/rosout", ROSOUT_QOS)
+    }
+
+    /// Publishes until the publisher has matched a reader (volatile samples before discovery
+    /// are lost), then once more: the node got at least one copy of `msg`.
+    pub async fn publish_matched<M: serde::Serialize + Clone>(
+        &self,
+        p: &Publisher<M>,
+        msg: M,
+        timeout: Duration,
+    ) {
+        let end = Instant::now() + timeout;
+        while p.get_subscription_count(&self.node) == 0 {
+            assert!(
+                Instant::now() < end,
+                "no subscriber matched within {timeout:?}"
+            );
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+        // Matching on our side can precede the remote reader's readiness by a little.
+        tokio::time::sleep(Duration::from_millis(100)).await;
+        publish(p, msg).await;
+    }
+}
+
+/// Publishes, retrying a would-block.
+pub async fn publish<M: serde::Serialize + Clone>(p: &Publisher<M>, msg: M) {
+    for _ in 0..50 {
+        match p.async_publish(msg.clone()).await {
+            Ok(()) => return,
+            Err(e) => {
+                eprintln!("publish: {e}; retrying");
+                tokio::time::sleep(Duration::from_millis(20)).await;
+            }
+        }
+    }
+    panic!("could not publish");
+}
+
+/// Takes every message available now.
+pub fn drain<M: 'static + serde::de::DeserializeOwned>(s: &Subscription<M>) -> Vec<M> {
+    let mut out = Vec::new();
+    while let Ok(Some((m, _))) = s.take() {
+        out.push(m);
+    }
+    out
+}
+
+/// Waits for a message satisfying `pred`, returning it (other messages are dropped).
+pub async fn wait_for<M: 'static + serde::de::DeserializeOwned>(
+    s: &Subscription<M>,
+    timeout: Duration,
+    mut pred: impl FnMut(&M) -> bool,
+) -> Option<M> {
+    let end = Instant::now() + timeout;
+    while Instant::now() < end {
+        match s.take() {
+            Ok(Some((m, _))) => {
+                if pred(&m) {
+                    return Some(m);
+                }
+            }
+            Ok(None) => tokio::time::sleep(Duration::from_millis(5)).await,
+            Err(e) => panic!("take failed: {e:?}"),
+        }
+    }
+    None
+}
+
+/// A running Python script; its stdout lines arrive on a channel. Killed on drop.
+pub struct PyPeer {
+    pub child: Child,
+    lines: Receiver<String>,
+    pub seen: Vec<String>,
+}
+
+impl PyPeer {
+    pub fn start(script: &str, domain: u16, args: &[&str]) -> PyPeer {
+        let path = format!("{}/tests/python/{script}", env!("CARGO_MANIFEST_DIR"));
+        let mut child = Command::new("python3")
+            .arg("-u")
+            .arg(&path)
+            .args(args)
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("start python3");
+        let stdout = child.stdout.take().expect("piped stdout");
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        PyPeer {
+            child,
+            lines: rx,
+            seen: Vec::new(),
+        }
+    }
+
+    /// Waits for a JSON line satisfying `pred`.
+    pub fn wait_for(&mut self, timeout: Duration, pred: impl Fn(&Value) -> bool) -> Option<Value> {
+        let end = Instant::now() + timeout;
+        loop {
+            let left = end.saturating_duration_since(Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(line) => {
+                    self.seen.push(line.clone());
+                    if let Ok(v) = serde_json::from_str::<Value>(&line) {
+                        if pred(&v) {
+                            return Some(v);
+                        }
+                    }
+                }
+                Err(_) => return None,
+            }
+        }
+    }
+
+    /// Waits for the script to exit, collecting its remaining output.
+    pub fn finish(&mut self, timeout: Duration) -> Option<i32> {
+        let end = Instant::now() + timeout;
+        while Instant::now() < end {
+            while let Ok(l) = self.lines.try_recv() {
+                self.seen.push(l);
+            }
+            if let Ok(Some(s)) = self.child.try_wait() {
+                while let Ok(l) = self.lines.recv_timeout(Duration::from_millis(200)) {
+                    self.seen.push(l);
+                }
+                return s.code();
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        None
+    }
+
+    /// Every JSON line seen with key `key`, its value.
+    pub fn values(&self, key: &str) -> Vec<Value> {
+        self.seen
+            .iter()
+            .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+            .filter_map(|v| v.get(key).cloned())
+            .collect()
+    }
+}
+
+impl Drop for PyPeer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Feet to metres.
+pub fn ft(x: f64) -> f64 {
+    x * 0.3048
+}
+
+/// The paper's manoeuvre: hoist 26.25 ft held, drag 15.1 ... 13.1 ft in 0.5 ft steps.
+pub const PAPER_HOIST_FT: f64 = 26.25;
+pub const PAPER_DRAG_FT: [f64; 5] = [15.1, 14.6, 14.1, 13.6, 13.1];
