@@ -15,8 +15,8 @@
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::mpsc::{self, Receiver};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -115,8 +115,19 @@ pub struct NodeProcess {
 impl NodeProcess {
     /// `dragline ARGS...` with `ROS_DOMAIN_ID=domain`.
     pub fn start(domain: u16, args: &[&str]) -> NodeProcess {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_dragline"))
+        NodeProcess::start_program(env!("CARGO_BIN_EXE_dragline"), domain, args, &[])
+    }
+
+    /// `program ARGS...` (a script that runs the node) with `ROS_DOMAIN_ID=domain` and `env`.
+    pub fn start_program(
+        program: &str,
+        domain: u16,
+        args: &[&str],
+        env: &[(&str, &str)],
+    ) -> NodeProcess {
+        let mut child = Command::new(program)
             .args(args)
+            .envs(env.iter().copied())
             .env("ROS_DOMAIN_ID", domain.to_string())
             .env_remove("RUST_LOG")
             .stdin(Stdio::null())
