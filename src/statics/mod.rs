@@ -1,1 +1,33 @@
-//! statics
+//! Static equilibrium of the discrete model solved directly, independently of the settle loop:
+//! a check of the settled states and a fast path of its own.
+//!
+//! - `equations`: the static content of `System::loads`, written separately: net force zero on
+//!   every bead, net force and moment zero on every body, equal side tensions at every sheave,
+//!   with the static element law T = K_s·max(0, e), K_s = EA_static/L_e; analytic Jacobian.
+//! - `matrix`, `linear`: the Jacobian stored by its structure (per strand a block-tridiagonal
+//!   chain of beads, a dense border of body and sheave unknowns) and solved by block
+//!   elimination and a Schur complement.
+//! - `solver`: `solve` (Newton from a guess such as a settled state or a previous equilibrium,
+//!   with a robust fallback) and `solve_cold` (from the slack start: softened energy
+//!   minimisations, then Newton).
+//!
+//! ```no_run
+//! use dragline::model::{Drive, System};
+//! use dragline::statics::{solve_cold, StaticOptions};
+//! let sys = System::new(&dragline::rig::reference_rig(), None);
+//! let drive = Drive { hoist_free_m: 1.143, drag_free_m: 4.206, ..Drive::default() };
+//! let eq = solve_cold(&sys, &drive, &StaticOptions::default()).expect("equilibrium");
+//! println!("{} iterations, residual {:.1e} of the weight", eq.iterations, eq.residual);
+//! ```
+
+pub mod equations;
+pub mod linear;
+pub mod matrix;
+pub mod solver;
+
+pub use equations::{Config, Equations, Layout, Residual};
+pub use linear::{Factors, Structure};
+pub use matrix::{BlockMatrix, Sink};
+pub use solver::{
+    solve, solve_cold, Phases, StaticError, StaticOptions, StaticSolution, SOFT_STIFFNESS_FACTORS,
+};
