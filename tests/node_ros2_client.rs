@@ -466,3 +466,36 @@ async fn ros_arguments_rename_remap_and_configure_the_node() {
         node.stderr_text()
     );
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn discovery_range_comes_from_the_environment() {
+    if !preflight("node_ros2_client", false) {
+        return;
+    }
+    let _serial = serial();
+    // LOCALHOST: a peer on this host still finds the node.
+    let bin = env!("CARGO_BIN_EXE_dragline");
+    let node = NodeProcess::start_program(
+        bin,
+        51,
+        &[],
+        &[("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")],
+    );
+    let mut peer = Peer::new(51, "local_watcher");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let s = wait_for(&state, T, |s| s.report.converged).await;
+    assert!(s.is_some(), "LOCALHOST: no state:\n{}", node.stderr_text());
+    drop(node);
+    // OFF: nobody finds it, even on the same host and domain.
+    let node =
+        NodeProcess::start_program(bin, 52, &[], &[("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF")]);
+    assert!(
+        node.wait_stderr("at rest", T),
+        "OFF: the node still settles:\n{}",
+        node.stderr_text()
+    );
+    let mut peer = Peer::new(52, "off_watcher");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let s = wait_for(&state, Duration::from_secs(4), |_| true).await;
+    assert!(s.is_none(), "OFF: the node was discovered");
+}
