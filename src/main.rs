@@ -19,9 +19,10 @@ enum Cmd {
     Settle(cli::settle::SettleArgs),
     /// Run a manoeuvre and write its time history (CSV).
     Maneuver(cli::maneuver::ManeuverArgs),
-    /// Run the ROS 2 node (also what `dragline` with no subcommand does). ROS arguments go
-    /// after `--ros-args`: `-r __ns:=/NS`, `-r __node:=NAME`, `-r from:=to`, `-p name:=value`,
-    /// `--params-file FILE`.
+    /// Run the ROS 2 node (what `dragline` with no subcommand does).
+    ///
+    /// ROS arguments go after `--ros-args`: `-r __ns:=/NS`, `-r __node:=NAME`, `-r from:=to`,
+    /// `-p name:=value`, `--params-file FILE`, `--log-level LEVEL`.
     Node(dragline::node::NodeArgs),
 }
 

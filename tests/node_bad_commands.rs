@@ -47,11 +47,15 @@ async fn bad_commands_are_rejected_and_the_last_good_state_kept() {
 
     // (publisher, value, what the warning must name: field, value, limit)
     let cases: Vec<(&ros2_client::Publisher<Float64>, f64, [&str; 3])> = vec![
-        (&drag, f64::NAN, ["drag_length", "NaN", "not a number"]),
-        (&drag, -1.0, ["drag_length", "-1", "[1.2, 6.1]"]),
-        (&hoist, 100.0, ["hoist_length", "100", "[7.2, 10.4]"]),
-        (&azimuth, f64::INFINITY, ["boom_azimuth", "inf", "infinite"]),
-        (&hoist, 3.0, ["hoist_length", "3", "[7.2, 10.4]"]),
+        (&drag, f64::NAN, ["drag_length", "NaN", "[1.2, 6.1] m"]),
+        (&drag, -1.0, ["drag_length", "-1", "[1.2, 6.1] m"]),
+        (&hoist, 100.0, ["hoist_length", "100", "[7.2, 10.4] m"]),
+        (
+            &azimuth,
+            f64::INFINITY,
+            ["boom_azimuth", "inf", "[-3.14159265, 3.14159265] rad"],
+        ),
+        (&hoist, 3.0, ["hoist_length", "3", "[7.2, 10.4] m"]),
     ];
     for (p, v, names) in cases {
         peer.publish_matched(p, Float64 { data: v }, T).await;

@@ -2,7 +2,19 @@
 //! topics change one field of the latest accepted target and keep the others; `command` sets
 //! all three. Every composed command is checked against the rig's limits before it is accepted.
 
+use crate::rig::Limits;
 use crate::settle::{Command, CommandError};
+
+/// The range the rig accepts for a command field, with its unit (`None` for other fields).
+pub fn limit_text(field: &str, limits: &Limits) -> Option<String> {
+    let (r, unit) = match field {
+        "hoist_length" => (limits.hoist_length_m, "m"),
+        "drag_length" => (limits.drag_length_m, "m"),
+        "boom_azimuth" => (limits.boom_azimuth_rad, "rad"),
+        _ => return None,
+    };
+    Some(format!("[{}, {}] {unit}", r[0], r[1]))
+}
 
 /// One message from a command topic, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,12 +84,19 @@ pub enum Rejection {
 }
 
 impl Rejection {
-    /// One line naming the value and the limit.
-    pub fn message(&self, source: &str) -> String {
+    /// One line naming the value and the limit (`limits`: the rig's, to name the range even
+    /// when the value is NaN or infinite).
+    pub fn message(&self, source: &str, limits: &Limits) -> String {
         match self {
-            Rejection::Invalid(e) => format!(
-                "rejected command on {source}: {e}; keeping the last good state"
-            ),
+            Rejection::Invalid(e) => {
+                let range = limit_text(e.field, limits)
+                    .filter(|_| !e.problem.contains('['))
+                    .map(|r| format!(" (the rig accepts {r})"))
+                    .unwrap_or_default();
+                format!(
+                    "rejected command on {source}: {e}{range}; keeping the last good state"
+                )
+            }
             Rejection::Unreachable { command, reason } => format!(
                 "rejected command on {source} (hoist_length {:.4} m, drag_length {:.4} m, boom_azimuth {:.4} rad): {reason}; back to the last good state",
                 command.hoist_length_m, command.drag_length_m, command.boom_azimuth_rad
@@ -89,6 +108,33 @@ impl Rejection {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rejections_name_the_value_and_the_limit() {
+        let limits = crate::rig::reference_rig().limits;
+        let base = crate::node::params::PAPER_INITIAL;
+        for (u, needles) in [
+            (
+                CommandUpdate::Drag(f64::NAN),
+                ["drag_length = NaN", "[1.2, 6.1] m"],
+            ),
+            (
+                CommandUpdate::Hoist(-1.0),
+                ["hoist_length = -1", "[7.2, 10.4] m"],
+            ),
+            (
+                CommandUpdate::Azimuth(f64::INFINITY),
+                ["boom_azimuth = inf", "rad"],
+            ),
+        ] {
+            let e = u.apply_to(&base).validate(&limits).expect_err("bad value");
+            let m = Rejection::Invalid(e).message("/dragline/x", &limits);
+            for n in needles {
+                assert!(m.contains(n), "{n} not in: {m}");
+            }
+            assert!(m.contains("/dragline/x"), "{m}");
+        }
+    }
 
     #[test]
     fn single_length_updates_keep_the_other_fields() {

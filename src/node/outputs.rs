@@ -435,13 +435,18 @@ impl Outputs {
         update: Option<CommandUpdate>,
         rejection: &Rejection,
     ) {
-        let msg = rejection.message(source);
+        let limits = read(&self.settings).rig.limits;
+        let msg = rejection.message(source, &limits);
         let mut values: Vec<(&str, String)> = vec![("source", source.to_owned())];
         match rejection {
             Rejection::Invalid(e) => {
                 values.push(("field", e.field.to_owned()));
                 values.push(("value", format!("{}", e.value)));
-                values.push(("limit", e.problem.clone()));
+                values.push((
+                    "limit",
+                    crate::node::commands::limit_text(e.field, &limits).unwrap_or_default(),
+                ));
+                values.push(("problem", e.problem.clone()));
             }
             Rejection::Unreachable { command, reason } => {
                 values.push(("hoist_length_m", format!("{}", command.hoist_length_m)));
