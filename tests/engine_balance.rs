@@ -375,8 +375,10 @@ fn azimuth_turns_the_equilibrium() {
     assert!(e_m < 1e-6, "machine loads");
 }
 
-/// Reported engine defect, kept as a regression test: cold-started at the tight-lined chart point
-/// (hoist 8.19912 m, drag 3.6576 m) the settle diverges within 0.02 s simulated. The cold-start
+/// Regression test of a fixed engine defect: cold-started at the tight-lined chart point
+/// (hoist 8.19912 m, drag 3.6576 m) the settle diverged within 0.02 s simulated. (Fixed: the
+/// cold start now pays the reeled ropes out until it is slack and reels in; the sheave split has
+/// stops; the step shrinks if the split slides to a stiffer side.) What happened: The cold-start
 /// state (`model::initial::slack_state`) is not slack there (hoist rope 3.0 kN, drag rope
 /// 4.4 kN, drag chains 2.4 and 4.1 kN, against an equilibrium of 152 N, 104 N and 31 N), the
 /// violent transient slides the dump rope over its sheave at ~27 m/s, and the split `u`, which
@@ -384,7 +386,6 @@ fn azimuth_turns_the_equilibrium() {
 /// the fixed RK4 step no longer resolves it. The warm-started sweep of `pose_chart_points_balance`
 /// reaches the same point without trouble.
 #[test]
-#[ignore = "engine defect: a cold start at a tight-line command diverges (see the doc comment)"]
 fn cold_start_at_the_tight_line_point_settles() {
     let rig = reference_rig();
     let preset = find_preset(&rig, None).expect("default preset");

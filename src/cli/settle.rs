@@ -26,6 +26,17 @@ pub struct SettleArgs {
     /// Print stable JSON (schema `dragline-settle/1`) instead of text.
     #[arg(long)]
     pub json: bool,
+    /// `dynamic`: the paper's damped settle loop from a slack start; `static`: solve the static
+    /// equilibrium directly (Newton), then confirm it with the settle loop's rest check.
+    #[arg(long, value_enum, default_value_t = Method::Dynamic)]
+    pub method: Method,
+}
+
+/// How `settle` finds the equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    Dynamic,
+    Static,
 }
 
 /// The JSON document `dragline settle --json` prints.
@@ -41,13 +52,16 @@ pub struct SettleOutput<'a> {
 }
 
 /// Settle one command from a cold start; report wall time.
-pub fn solve(args: &RigArgs, cmd: &Command) -> Result<Equilibrium, Failure> {
+pub fn solve(args: &RigArgs, cmd: &Command, method: Method) -> Result<Equilibrium, Failure> {
     let (rig, preset) = args.load()?;
     cmd.validate(&rig.limits)
         .map_err(|e| Failure::input(format!("bad command: {e}")))?;
     let t0 = Instant::now();
     let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
-    sim.settle();
+    match method {
+        Method::Dynamic => sim.settle(),
+        Method::Static => sim.settle_static(&dragline::statics::StaticOptions::default()),
+    };
     let mut eq = sim.equilibrium();
     eq.report.wall_time_s = t0.elapsed().as_secs_f64();
     Ok(eq)
@@ -61,7 +75,7 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
         boom_azimuth_rad: a.azimuth,
         payload: a.payload.payload(&rig)?,
     };
-    let eq = solve(&a.rig, &cmd)?;
+    let eq = solve(&a.rig, &cmd, a.method)?;
     let (status, message, failure) = if !eq.report.converged {
         let m = format!(
             "the settle did not converge ({:?} after {:.2} s simulated; final speed {:.2e} m/s, residual {:.2e} of weight): the pose below is NOT an equilibrium",
@@ -115,6 +129,9 @@ pub fn print_human(source: &str, eq: &Equilibrium) {
     } else {
         "NOT CONVERGED"
     };
+    if let Some(n) = r.static_iterations {
+        println!("static:  equilibrium solved directly ({n} iterations), then held by the settle loop's rest check:");
+    }
     println!(
         "settle:  {state}: {:.3} s simulated, {} RK4 steps of {:.2} us (limited by {}), wall {:.3} s",
         r.simulated_time_s,
@@ -167,8 +184,8 @@ pub fn print_human(source: &str, eq: &Equilibrium) {
         );
     }
     println!(
-        "ropes:   {:<24} {:>10} {:>10} {:>10}  {}",
-        "segment", "T from (N)", "T to (N)", "T max (N)", "state"
+        "ropes:   {:<24} {:>10} {:>10} {:>10}  state",
+        "segment", "T from (N)", "T to (N)", "T max (N)"
     );
     for s in &p.segments {
         let state = if s.slack {

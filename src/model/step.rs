@@ -5,7 +5,7 @@
 //! node a's row (and symmetrically to b's). A body point's inverse mass is 1/M plus the largest
 //! rotational term of [p]×ᵀ I⁻¹ [p]×. RK4 is stable for ω·dt ≤ 2√2 on the imaginary axis.
 
-use super::rope::{self, End, LengthSource};
+use super::rope::{self, End};
 use super::system::{Drive, System};
 use super::Vec3;
 use serde::Serialize;
@@ -43,11 +43,8 @@ pub fn stable_time_step(sys: &System, drive: &Drive, y: &[f64], safety: f64) -> 
     let mut owner: Vec<String> = vec![String::new(); rows.len()];
     for s in &sys.strands {
         let name = sys.segments[s.segment].name.clone();
-        // A sheave side may slide down to its stop: size the step for the shortest it can be.
-        let l0 = match s.length {
-            LengthSource::Sheave { sheave, .. } => sys.sheaves[sheave].stops().0,
-            _ => sys.strand_length(s, drive, y).0,
-        };
+        // A sheave side is sized as it is now; the simulator re-checks as the split slides.
+        let l0 = sys.strand_length(s, drive, y).0;
         let le = s.element_length(l0);
         let (ks, kv) = rope::stiffness(&s.material, le);
         let k = ks + kv;

@@ -628,11 +628,14 @@ impl System {
         }
         for (k, sh) in self.sheaves.iter().enumerate() {
             m.max_speed_m_s = m.max_speed_m_s.max(y[sh.state_offset + 1].abs());
-            note(
-                &mut m,
-                sc.sheave_force[k].abs(),
-                self.n_beads + self.bodies.len() + k,
-            );
+            // A split resting on a stop while pushed into it is held by the stop, not out of
+            // balance.
+            let (lo, hi) = sh.stops();
+            let u = y[sh.state_offset];
+            let f = sc.sheave_force[k];
+            if !((u <= lo && f < 0.0) || (u >= hi && f > 0.0)) {
+                note(&mut m, f.abs(), self.n_beads + self.bodies.len() + k);
+            }
         }
         let net: Vec3 = sc.bead_force.iter().chain(&sc.body_force).sum();
         m.net_force_residual = net.norm() / weight;

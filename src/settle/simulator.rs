@@ -42,6 +42,11 @@ pub struct SettleReport {
     pub motion: Motion,
     /// Wall time (s), filled in by the caller that measured it (the core reads no clock).
     pub wall_time_s: f64,
+    /// `dynamic` (the settle loop alone) or `static` (a static solve confirmed by the loop's
+    /// rest check).
+    pub method: &'static str,
+    /// Iterations of the static solve, for the `static` method.
+    pub static_iterations: Option<usize>,
 }
 
 /// A state the rig should not be left in, found after the settle.
@@ -117,6 +122,7 @@ pub struct Simulator {
     steps: u64,
     motion: Motion,
     diverged: bool,
+    static_iterations: Option<usize>,
 }
 
 fn knot(t_s: f64, c: &Command) -> Knot {
@@ -172,6 +178,7 @@ impl Simulator {
             steps: 0,
             motion: Motion::default(),
             diverged: false,
+            static_iterations: None,
             schedule,
             preset,
             sys,
@@ -292,6 +299,7 @@ impl Simulator {
         self.command_t_s = self.t_s;
         self.steps = 0;
         self.diverged = false;
+        self.static_iterations = None;
         self.ctl.restart();
         // The step must resolve the stiffest element over the whole move: check both ends.
         let a = stable_time_step(
@@ -333,6 +341,15 @@ impl Simulator {
         );
         self.t_s += dt;
         self.steps += 1;
+        if self.steps % GUARD_EVERY == 0 && !self.sys.sheaves.is_empty() {
+            // A sliding sheave split shortens one side: shrink the step if it now must be
+            // smaller (never grow it within a settle).
+            let d = self.drive(self.t_s, 0.0);
+            let now = stable_time_step(&self.sys, &d, &self.y, self.rig.settle.time_step_safety);
+            if now.dt_s < self.step.dt_s {
+                self.step = now;
+            }
+        }
         if self.steps % GUARD_EVERY == 0 || !self.motion.force_residual.is_finite() {
             if System::is_finite(&self.y) && self.motion.force_residual.is_finite() {
                 self.good.copy_from_slice(&self.y);
@@ -364,6 +381,28 @@ impl Simulator {
     pub fn settle(&mut self) -> SettleReport {
         while !self.done() && self.step() {}
         self.report()
+    }
+
+    /// The fast path: solve the static equilibrium of the current command directly
+    /// (`statics::solve`, Newton with a robust fallback, warm-started from the current state),
+    /// put the simulator there with the ropes at their commanded lengths, then confirm it with the
+    /// settle loop's own rest check (f_T = 0, the rig's rest hold). The report says `converged`
+    /// only if that check passes; otherwise the dynamic settle continues from there.
+    pub fn settle_static(&mut self, opts: &crate::statics::StaticOptions) -> SettleReport {
+        let target = self.command;
+        let end = self.schedule.end_s().max(self.t_s);
+        let drive = self.drive(end, 0.0);
+        let solved = crate::statics::solve(&self.sys, &drive, &self.y, opts)
+            .or_else(|_| crate::statics::solve_cold(&self.sys, &drive, opts));
+        if let Ok(sol) = solved {
+            self.static_iterations = Some(sol.iterations);
+            self.y.copy_from_slice(&sol.state);
+            self.good.copy_from_slice(&sol.state);
+            self.t_s = end;
+            self.schedule = Schedule::hold(knot(end, &target));
+            self.ctl.check_now(end);
+        }
+        self.settle()
     }
 
     /// Step for `seconds` of simulated time whatever the phase (a manoeuvre's time history).
@@ -403,6 +442,12 @@ impl Simulator {
             preset: self.preset.name.clone(),
             motion: self.motion,
             wall_time_s: 0.0,
+            method: if self.static_iterations.is_some() {
+                "static"
+            } else {
+                "dynamic"
+            },
+            static_iterations: self.static_iterations,
         }
     }
 

@@ -173,6 +173,13 @@ impl TimeFactor {
         }
     }
 
+    /// Go straight to the rest check with f_T = 0 (a state from a static solve).
+    pub fn check_now(&mut self, t: f64) {
+        self.phase = Phase::Check { t0_s: t };
+        self.quiet_since_s = None;
+        self.f_t = 0.0;
+    }
+
     /// Whether the state has been accepted as at rest.
     pub fn at_rest(&self) -> bool {
         matches!(self.phase, Phase::Rest { .. })
