@@ -403,6 +403,23 @@ async fn parameters_are_listed_and_set_through_the_standard_services() {
         "{}",
         s2.report.message
     );
+
+    // A new rig file: the next command cold-starts on it.
+    let rosout = peer.rosout();
+    let rig = format!("{}/config/reference-rig.yaml", env!("CARGO_MANIFEST_DIR"));
+    let ok = answer(set_one("rig_file", ParameterValue::String(rig.clone()))).await;
+    assert!(ok.successful, "{ok:?}");
+    let d3 = ft(14.6);
+    publish(&drag, Float64 { data: d3 }).await;
+    let s3 = wait_for(&state, T, |s| near(s.command.drag_length, d3))
+        .await
+        .unwrap_or_else(|| panic!("no state on the new rig:\n{}", node.stderr_text()));
+    assert!(s3.report.converged, "{}", s3.report.message);
+    let changed = wait_for(&rosout, T, |l: &dragline::node::msgs::Log| {
+        l.msg.contains("rig changed") && l.msg.contains(&rig)
+    })
+    .await;
+    assert!(changed.is_some(), "no 'rig changed' log line");
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -131,7 +131,7 @@ pub fn main(args: &NodeArgs, ros: RosArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let result = runtime.block_on(run(args, &ros, dynamic_relaxation));
+    let result = runtime.block_on(run(args, &ros, dynamic_relaxation, TapPoint::default()));
     runtime.shutdown_timeout(Duration::from_millis(200));
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -147,8 +147,14 @@ pub fn main(args: &NodeArgs, ros: RosArgs) -> ExitCode {
     }
 }
 
-/// The node, with the settle method `factory`, until a signal.
-pub async fn run(args: &NodeArgs, ros: &RosArgs, factory: EngineFactory) -> Result<(), NodeError> {
+/// The node, with the settle method `factory`, until a signal. Every message it receives or
+/// publishes goes through `tap` (attach a recorder there: `tap.attach(Arc::new(handle))`).
+pub async fn run(
+    args: &NodeArgs,
+    ros: &RosArgs,
+    factory: EngineFactory,
+    tap: TapPoint,
+) -> Result<(), NodeError> {
     let mut sigint = signal(SignalKind::interrupt())?;
     let mut sigterm = signal(SignalKind::terminate())?;
 
@@ -179,7 +185,6 @@ pub async fn run(args: &NodeArgs, ros: &RosArgs, factory: EngineFactory) -> Resu
         }
     });
 
-    let tap = TapPoint::default();
     let mut outputs = Outputs::create(
         &mut node,
         &resolver,

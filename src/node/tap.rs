@@ -170,3 +170,51 @@ impl<M: Serialize + RosType> TappedPublisher<M> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::node::interface::LATCHED_QOS;
+    use crate::node::msgs::Float64;
+    use std::sync::Mutex;
+
+    #[derive(Default)]
+    struct Probe(Mutex<Vec<(String, String, Vec<u8>)>>);
+
+    impl Tap for Probe {
+        fn on_message(&self, topic: &TapTopic, _log: u64, _publish: u64, cdr: &[u8]) {
+            if let Ok(mut v) = self.0.lock() {
+                v.push((
+                    topic.info.topic.clone(),
+                    topic.info.type_name.clone(),
+                    cdr.to_vec(),
+                ));
+            }
+        }
+    }
+
+    #[test]
+    fn every_attached_tap_gets_the_wire_bytes() {
+        let topic =
+            TapTopic::new::<Float64>("/dragline/carry_angle", LATCHED_QOS, Direction::Published);
+        assert!(topic.info.definition.contains("float64 data"));
+        assert!(
+            topic.info.offered_qos_profiles.contains("transient_local")
+                || topic.info.offered_qos_profiles.contains("durability: 1")
+        );
+        let mut point = TapPoint::default();
+        assert!(!point.is_active());
+        point.message(&topic, &Float64 { data: 1.0 }, None);
+        let probe = Arc::new(Probe::default());
+        point.attach(probe.clone());
+        point.message(&topic, &Float64 { data: -0.5 }, Some(7));
+        let got = probe.0.lock().map(|v| v.clone()).unwrap_or_default();
+        assert_eq!(got.len(), 1);
+        assert_eq!(got[0].0, "/dragline/carry_angle");
+        assert_eq!(got[0].1, "std_msgs/msg/Float64");
+        assert_eq!(
+            got[0].2,
+            to_cdr(&Float64 { data: -0.5 }).unwrap_or_default()
+        );
+    }
+}
