@@ -9,8 +9,9 @@
 //! - `beyond engine`: latency − node engine (DDS both ways, inbox pickup, building and
 //!   publishing the answer).
 //!
-//! Then the same settles are repeated in this process on a `Simulator` (same rig, preset and
-//! command sequence, the node idle meanwhile), for the engine's own time without DDS.
+//! After each run the same settle is repeated in this process on a `Simulator` (same rig,
+//! preset and command sequence, the node idle meanwhile): the engine's own time without DDS,
+//! paired in time with the node's run (the machine's load drifts).
 //!
 //! `.ci/netns-run cargo bench --bench node_latency` (`-- quick` for 4 runs instead of 12;
 //! `NODE_LATENCY_RUNS=N` to choose). Refuses to open DDS outside a loopback-only namespace.
@@ -85,7 +86,33 @@ fn targets(runs: usize) -> Vec<f64> {
         .collect()
 }
 
-async fn over_dds(runs: usize) -> (Vec<f64>, Vec<f64>) {
+/// The in-process engine: cold-started and settled at the node's startup command, then one
+/// settle per target, timed.
+struct Local(Simulator);
+
+impl Local {
+    fn new() -> Local {
+        let mut sim =
+            Simulator::with_preset_name(reference_rig(), None, &PAPER_INITIAL).expect("simulator");
+        sim.settle();
+        Local(sim)
+    }
+
+    fn settle(&mut self, drag: f64) -> f64 {
+        let cmd = Command {
+            drag_length_m: drag,
+            ..PAPER_INITIAL
+        };
+        let t0 = Instant::now();
+        self.0.command(&cmd).expect("command");
+        let r = self.0.settle();
+        let _ = self.0.equilibrium();
+        assert!(r.converged);
+        t0.elapsed().as_secs_f64()
+    }
+}
+
+async fn over_dds(runs: usize, local: &mut Local) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let _node = Child(
         std::process::Command::new(env!("CARGO_BIN_EXE_dragline"))
             .arg("node")
@@ -144,7 +171,7 @@ async fn over_dds(runs: usize) -> (Vec<f64>, Vec<f64>) {
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     tokio::time::sleep(Duration::from_millis(500)).await;
-    let (mut latency, mut engine) = (Vec::new(), Vec::new());
+    let (mut latency, mut engine, mut own) = (Vec::new(), Vec::new(), Vec::new());
     for (i, target) in targets(runs).into_iter().enumerate() {
         let t0 = Instant::now();
         drag.async_publish(Float64 { data: target })
@@ -162,39 +189,22 @@ async fn over_dds(runs: usize) -> (Vec<f64>, Vec<f64>) {
         };
         let dt = t0.elapsed().as_secs_f64();
         assert!(s.report.converged, "run {i}: {}", s.report.message);
+        // Let the node's follow-up publications (diagnostics, rosout) go out, then the same
+        // settle here while the node is idle.
+        tokio::time::sleep(Duration::from_millis(200)).await;
+        let here = tokio::task::block_in_place(|| local.settle(target));
         println!(
-            "run {i:>2}: drag -> {target:.5} m   latency {:>8.2} ms   node engine {:>8.2} ms   beyond {:>6.2} ms",
+            "run {i:>2}: drag -> {target:.5} m   latency {:>8.2} ms   node engine {:>8.2} ms   beyond {:>6.2} ms   in-process {:>8.2} ms",
             dt * 1e3,
             s.report.wall_time * 1e3,
-            (dt - s.report.wall_time) * 1e3
+            (dt - s.report.wall_time) * 1e3,
+            here * 1e3
         );
         latency.push(dt);
         engine.push(s.report.wall_time);
-        // Let the node's follow-up publications (diagnostics, rosout) go out.
-        tokio::time::sleep(Duration::from_millis(200)).await;
+        own.push(here);
     }
-    (latency, engine)
-}
-
-fn in_process(runs: usize) -> Vec<f64> {
-    let mut sim =
-        Simulator::with_preset_name(reference_rig(), None, &PAPER_INITIAL).expect("simulator");
-    sim.settle();
-    targets(runs)
-        .into_iter()
-        .map(|d| {
-            let cmd = Command {
-                drag_length_m: d,
-                ..PAPER_INITIAL
-            };
-            let t0 = Instant::now();
-            sim.command(&cmd).expect("command");
-            let r = sim.settle();
-            let _ = sim.equilibrium();
-            assert!(r.converged);
-            t0.elapsed().as_secs_f64()
-        })
-        .collect()
+    (latency, engine, own)
 }
 
 fn main() {
@@ -220,22 +230,14 @@ fn main() {
         .build()
         .expect("runtime");
     println!("node_latency: {runs} runs of a 0.5 ft drag step (15.1 <-> 14.6 ft, hoist 26.25 ft) over DDS on loopback");
-    let (latency, node_engine) = rt.block_on(over_dds(runs));
+    let mut local = Local::new();
+    let (latency, node_engine, engine) = rt.block_on(over_dds(runs, &mut local));
     rt.shutdown_timeout(Duration::from_millis(500));
-    let beyond: Vec<f64> = latency
-        .iter()
-        .zip(&node_engine)
-        .map(|(l, e)| l - e)
-        .collect();
-    println!("in-process engine (same settles, no DDS) ...");
-    let engine = in_process(runs);
+    let diff = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x - y).collect() };
     println!();
     row("command -> converged state", &latency);
     row("node engine (report)", &node_engine);
-    row("beyond node engine", &beyond);
+    row("beyond node engine", &diff(&latency, &node_engine));
     row("in-process engine", &engine);
-    println!(
-        "latency - in-process engine  median {:>9.2} ms",
-        (percentile(&latency, 50.0) - percentile(&engine, 50.0)) * 1e3
-    );
+    row("latency - in-process (paired)", &diff(&latency, &engine));
 }
