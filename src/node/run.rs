@@ -31,6 +31,8 @@ use crate::node::tap::TapPoint;
 use crate::node::worker::{Worker, WorkerError};
 use crate::node::{inputs, rosout};
 
+const SETTLE_THREAD_ENDED: &str = "the settle thread ended unexpectedly";
+
 /// The node's own command-line options (the ROS ones come after `--ros-args`).
 #[derive(Debug, Clone, Default)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -255,7 +257,7 @@ pub async fn run(
         tokio::select! {
             ev = worker_rx.recv() => match ev {
                 Some(ev) => outputs.on_worker(ev).await,
-                None => break "the settle thread ended",
+                None => break SETTLE_THREAD_ENDED,
             },
             Some(ev) = input_rx.recv() => outputs.on_input(ev).await,
             _ = tokio::time::sleep_until(deadline) => outputs.on_timer().await,
@@ -281,5 +283,8 @@ pub async fn run(
         tracing::debug!("the spinner did not stop within 200 ms");
     }
     drop(context);
+    if why == SETTLE_THREAD_ENDED {
+        return Err(NodeError::Io(std::io::Error::other(SETTLE_THREAD_ENDED)));
+    }
     Ok(())
 }

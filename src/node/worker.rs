@@ -285,6 +285,14 @@ impl Drop for Worker {
     }
 }
 
+/// The message of a caught panic.
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "panic".into())
+}
+
 /// The rig's own settle section with the node's parameters laid over it (the rig keeps what the
 /// parameters do not set, such as the time-step safety factor).
 pub fn merged_spec(rig: &RigSpec, params: &SettleSpec) -> SettleSpec {
@@ -346,14 +354,36 @@ impl Loop {
                 self.retarget(t);
             }
             if self.active.is_some() {
-                let done = self.engine.advance(CHUNK_STEPS);
-                if done {
-                    self.finish();
-                } else {
-                    self.maybe_transient();
+                // An engine bug must not take the node down: the settle is refused and the
+                // engine goes back to the last good state.
+                let work = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    if self.engine.advance(CHUNK_STEPS) {
+                        self.finish();
+                    } else {
+                        self.maybe_transient();
+                    }
+                }));
+                if let Err(panic) = work {
+                    self.engine_failed(panic_text(panic.as_ref()));
                 }
             }
         }
+    }
+
+    fn engine_failed(&mut self, what: String) {
+        let Some(a) = self.active.take() else {
+            return;
+        };
+        tracing::error!("the settle engine panicked: {what}");
+        let command = a.target.command;
+        self.restore_last_good(a.target.seq);
+        self.emit(WorkerEvent::Rejected {
+            target: a.target,
+            rejection: Rejection::Unreachable {
+                command,
+                reason: format!("the settle engine failed ({what})"),
+            },
+        });
     }
 
     /// Takes what is in the inbox; sleeps while idle and empty. `None`: stop.
@@ -553,5 +583,187 @@ impl Loop {
         if inbox.base_seq == seq && inbox.pending.is_none() {
             inbox.base = command;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::node::params::{Settings, PAPER_INITIAL};
+    use crate::rig::ArtificialPreset;
+    use crate::settle::Simulator;
+    use std::sync::RwLock;
+
+    /// A stand-in engine: "settles" in three chunks, panics for a drag length of 5 m.
+    struct Fake {
+        sim: Simulator,
+        cmd: Command,
+        chunks_left: u32,
+    }
+
+    impl SettleEngine for Fake {
+        fn command(&mut self, cmd: &Command) -> Result<(), crate::settle::CommandError> {
+            cmd.validate(&self.sim.rig.limits)?;
+            self.cmd = *cmd;
+            self.chunks_left = 3;
+            Ok(())
+        }
+        fn advance(&mut self, _: u32) -> bool {
+            assert!(self.cmd.drag_length_m != 5.0, "fake engine failure");
+            self.chunks_left = self.chunks_left.saturating_sub(1);
+            std::thread::sleep(Duration::from_millis(1));
+            self.chunks_left == 0
+        }
+        fn done(&self) -> bool {
+            self.chunks_left == 0
+        }
+        fn transient(&self) -> Transient {
+            self.sim.transient()
+        }
+        fn report(&self) -> SettleReport {
+            self.sim.report()
+        }
+        fn equilibrium(&mut self) -> Equilibrium {
+            let mut e = self.sim.equilibrium();
+            e.command = self.cmd;
+            e.report.converged = true;
+            e.report.outcome = Outcome::Rest;
+            e.unreachable = None;
+            e
+        }
+        fn pose(&mut self) -> Pose {
+            self.sim.pose()
+        }
+        fn current_command(&self) -> Command {
+            self.cmd
+        }
+        fn rig(&self) -> &RigSpec {
+            &self.sim.rig
+        }
+        fn set_settle_spec(&mut self, _: SettleSpec) {}
+        fn set_preset(&mut self, _: ArtificialPreset) {}
+        fn preset_name(&self) -> &str {
+            &self.sim.preset().name
+        }
+        fn boxed_clone(&self) -> Box<dyn SettleEngine> {
+            Box::new(Fake {
+                sim: self.sim.clone(),
+                cmd: self.cmd,
+                chunks_left: self.chunks_left,
+            })
+        }
+    }
+
+    fn fake(
+        rig: Arc<RigSpec>,
+        preset: ArtificialPreset,
+        initial: &Command,
+    ) -> Result<Box<dyn SettleEngine>, SimError> {
+        let sim = Simulator::new(Arc::unwrap_or_clone(rig), preset, initial)?;
+        Ok(Box::new(Fake {
+            sim,
+            cmd: *initial,
+            chunks_left: 3,
+        }))
+    }
+
+    fn start() -> (Worker, mpsc::Receiver<WorkerEvent>) {
+        let mut s = Settings::defaults("").expect("embedded rig");
+        s.transient_rate_hz = 0.0;
+        let (tx, rx) = mpsc::channel(64);
+        let w = Worker::spawn(Arc::new(RwLock::new(s)), fake, tx).expect("worker");
+        (w, rx)
+    }
+
+    /// The next final event (Settled, NotConverged or Rejected).
+    fn next_final(rx: &mut mpsc::Receiver<WorkerEvent>) -> WorkerEvent {
+        loop {
+            match rx.blocking_recv() {
+                Some(WorkerEvent::Settling { .. }) | Some(WorkerEvent::Transient { .. }) => {}
+                Some(e) => return e,
+                None => panic!("the worker stopped"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_burst_coalesces_into_one_answer_for_the_last_command() {
+        let (w, mut rx) = start();
+        assert!(matches!(next_final(&mut rx), WorkerEvent::Settled { .. }));
+        let h = w.handle();
+        let src: Arc<str> = Arc::from("test");
+        for i in 0..1000 {
+            let d = 4.0 + f64::from(i % 7) * 0.05;
+            h.submit(CommandUpdate::Drag(d), src.clone(), 0)
+                .expect("valid");
+        }
+        h.submit(CommandUpdate::Drag(4.45), src.clone(), 0)
+            .expect("valid");
+        match next_final(&mut rx) {
+            WorkerEvent::Settled {
+                target,
+                equilibrium,
+            } => {
+                assert_eq!(target.seq, 1001);
+                assert_eq!(equilibrium.command.drag_length_m, 4.45);
+                assert_eq!(
+                    equilibrium.command.hoist_length_m,
+                    PAPER_INITIAL.hoist_length_m
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        // Nothing else is queued: one answer for the burst.
+        std::thread::sleep(Duration::from_millis(50));
+        let mut finals = 0;
+        while let Ok(e) = rx.try_recv() {
+            if !matches!(
+                e,
+                WorkerEvent::Settling { .. } | WorkerEvent::Transient { .. }
+            ) {
+                finals += 1;
+            }
+        }
+        assert_eq!(finals, 0);
+        w.shutdown();
+    }
+
+    #[test]
+    fn a_bad_value_is_refused_before_the_inbox_and_an_engine_panic_is_survived() {
+        let (w, mut rx) = start();
+        assert!(matches!(next_final(&mut rx), WorkerEvent::Settled { .. }));
+        let h = w.handle();
+        let src: Arc<str> = Arc::from("test");
+        let e = h
+            .submit(CommandUpdate::Hoist(f64::NAN), src.clone(), 0)
+            .expect_err("NaN");
+        assert!(matches!(e, Rejection::Invalid(ref c) if c.field == "hoist_length"));
+        assert_eq!(
+            h.base(),
+            PAPER_INITIAL,
+            "a refused value leaves the base alone"
+        );
+        h.submit(CommandUpdate::Drag(5.0), src.clone(), 0)
+            .expect("in range");
+        match next_final(&mut rx) {
+            WorkerEvent::Rejected {
+                rejection: Rejection::Unreachable { reason, .. },
+                ..
+            } => assert!(reason.contains("fake engine failure"), "{reason}"),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(h.base(), PAPER_INITIAL, "back to the last good command");
+        h.submit(CommandUpdate::Hoist(8.2), src, 0).expect("valid");
+        match next_final(&mut rx) {
+            WorkerEvent::Settled { equilibrium, .. } => {
+                assert_eq!(equilibrium.command.hoist_length_m, 8.2);
+                assert_eq!(
+                    equilibrium.command.drag_length_m,
+                    PAPER_INITIAL.drag_length_m
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        w.shutdown();
     }
 }
