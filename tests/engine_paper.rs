@@ -16,20 +16,7 @@ fn run(preset: Option<&str>) -> (HoldResult, Vec<HoldResult>) {
     let first = sim.settle();
     assert!(first.converged, "initial settle: {first:?}");
     let eq = sim.equilibrium();
-    let start = HoldResult {
-        drag_m: PAPER_DRAG_M[0],
-        carry_deg: eq.pose.carry_angle_deg,
-        bucket_cg_m: eq.pose.bucket.cg_m,
-        time_to_rest_s: first.time_to_rest_after_move_s,
-        at_rest_at_end: true,
-        max_lateral_m: eq.pose.bucket.cg_m[1].abs(),
-        min_tension_n: eq
-            .pose
-            .segments
-            .iter()
-            .map(|s| s.tension_min_n)
-            .fold(f64::INFINITY, f64::min),
-    };
+    let start = HoldResult::of(&eq, PAPER_DRAG_M[0], first.time_to_rest_after_move_s);
     sim.set_preset(chosen);
     let holds = run_paper(&mut sim, 1.0, |_, _| {}).expect("manoeuvre");
     (start, holds)

@@ -3,7 +3,7 @@
 //! 13.1 ft by 0.5 ft, each move in 1 s then held 10 s.
 
 use super::schedule::{Command, Knot};
-use super::simulator::Simulator;
+use super::simulator::{Equilibrium, Simulator};
 use super::time_factor::Phase;
 use serde::Serialize;
 
@@ -64,6 +64,26 @@ pub struct HoldResult {
     pub min_tension_n: f64,
 }
 
+impl HoldResult {
+    /// What an equilibrium answer says about a hold at drag `drag_m`.
+    pub fn of(eq: &Equilibrium, drag_m: f64, time_to_rest_s: Option<f64>) -> HoldResult {
+        HoldResult {
+            drag_m,
+            carry_deg: eq.pose.carry_angle_deg,
+            bucket_cg_m: eq.pose.bucket.cg_m,
+            time_to_rest_s,
+            at_rest_at_end: eq.report.converged,
+            max_lateral_m: eq.pose.bucket.cg_m[1].abs(),
+            min_tension_n: eq
+                .pose
+                .segments
+                .iter()
+                .map(|s| s.tension_min_n)
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+}
+
 /// The simulation diverged (the state is the last finite one).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the simulation diverged (non-finite state) at t = {t_s} s")]
@@ -98,21 +118,11 @@ pub fn run_paper(
             rest = Some(t_s - t_start - (hold as f64 * period + PAPER_MOVE_S));
         }
         if t >= (hold + 1) as f64 * period - 1e-9 {
-            let eq = sim.equilibrium();
-            holds.push(HoldResult {
-                drag_m: PAPER_DRAG_M[hold + 1],
-                carry_deg: eq.pose.carry_angle_deg,
-                bucket_cg_m: eq.pose.bucket.cg_m,
-                time_to_rest_s: rest.take(),
-                at_rest_at_end: matches!(sim.phase(), Phase::Rest { .. }),
-                max_lateral_m: lateral,
-                min_tension_n: eq
-                    .pose
-                    .segments
-                    .iter()
-                    .map(|s| s.tension_min_n)
-                    .fold(f64::INFINITY, f64::min),
-            });
+            let at_rest = matches!(sim.phase(), Phase::Rest { .. });
+            let mut h = HoldResult::of(&sim.equilibrium(), PAPER_DRAG_M[hold + 1], rest.take());
+            h.at_rest_at_end = at_rest;
+            h.max_lateral_m = lateral;
+            holds.push(h);
             lateral = 0.0;
             hold += 1;
             if hold >= PAPER_DRAG_M.len() - 1 {
