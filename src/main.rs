@@ -24,6 +24,8 @@ enum Cmd {
     /// ROS arguments go after `--ros-args`: `-r __ns:=/NS`, `-r __node:=NAME`, `-r from:=to`,
     /// `-p name:=value`, `--params-file FILE`, `--log-level LEVEL`.
     Node(dragline::node::NodeArgs),
+    /// Topics, types, message counts and time span of an MCAP bag (like `ros2 bag info`).
+    BagInfo(cli::bag_info::BagInfoArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Some(Cmd::Settle(a)) => cli::exit(cli::settle::run(&a)),
         Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),
         Some(Cmd::Node(a)) => dragline::node::run::main(&a, ros),
+        Some(Cmd::BagInfo(a)) => cli::exit(cli::bag_info::run(&a)),
         None => dragline::node::run::main(&dragline::node::NodeArgs::default(), ros),
     }
 }

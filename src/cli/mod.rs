@@ -1,5 +1,6 @@
 //! The command line: thin adapters around the library.
 
+pub mod bag_info;
 pub mod common;
 pub mod maneuver;
 pub mod settle;
