@@ -40,9 +40,10 @@ fn point_inv_mass(sys: &System, body: usize, rel: &Vec3) -> f64 {
 pub fn stable_time_step(sys: &System, drive: &Drive, y: &[f64], safety: f64) -> TimeStep {
     // Rows: beads first, then one per body.
     let mut rows = vec![0.0; sys.n_beads + sys.bodies.len()];
-    let mut owner: Vec<String> = vec![String::new(); rows.len()];
+    // The segment whose element last added to each bead's row (indices: no allocation here,
+    // the simulator re-checks the step while a sheave slides).
+    let mut owner: Vec<usize> = vec![0; rows.len()];
     for s in &sys.strands {
-        let name = sys.segments[s.segment].name.clone();
         // A sheave side is sized as it is now; the simulator re-checks as the split slides.
         let l0 = sys.strand_length(s, drive, y).0;
         let le = s.element_length(l0);
@@ -72,7 +73,7 @@ pub fn stable_time_step(sys: &System, drive: &Drive, y: &[f64], safety: f64) -> 
             for (me, w) in [a, b] {
                 if let Some(r) = me {
                     rows[r] += k * (w + cross);
-                    owner[r] = name.clone();
+                    owner[r] = s.segment;
                 }
             }
         }
@@ -85,7 +86,7 @@ pub fn stable_time_step(sys: &System, drive: &Drive, y: &[f64], safety: f64) -> 
     let limited_by = if imax >= sys.n_beads {
         format!("body {}", sys.bodies[imax - sys.n_beads].name)
     } else {
-        owner[imax].clone()
+        sys.segments[owner[imax]].name.clone()
     };
     TimeStep {
         dt_s: safety * RK4_LIMIT / omega,

@@ -102,7 +102,8 @@ pub struct RopeSpec {
 }
 
 /// One artificial-load law (MODEL.md §6, extended by a mass-proportional linear term):
-/// |F| = clamp(rate·m·V + factor·V², min, max), opposite to the velocity, scaled by f_T.
+/// |F| = f_T·(clamp(factor·V², min, max) + rate·m·V), opposite to the velocity: the bounds
+/// apply to the paper's quadratic term only, so the linear term decays with no floor.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct LoadLaw {
     /// Mass- (or inertia-) proportional linear damping rate (1/s); 0 in the paper's preset.

@@ -473,18 +473,14 @@ impl Simulator {
     fn check_reachable(&self, pose: &Pose) -> Option<Unreachable> {
         let lim = &self.rig.limits;
         let bucket = &self.rig.bodies[self.rig.bucket];
+        let q = pose.bucket.quaternion_wxyz;
+        let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            q[0], q[1], q[2], q[3],
+        ));
         let low = bucket
             .points
             .iter()
-            .map(|p| {
-                let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                    pose.bucket.quaternion_wxyz[0],
-                    pose.bucket.quaternion_wxyz[1],
-                    pose.bucket.quaternion_wxyz[2],
-                    pose.bucket.quaternion_wxyz[3],
-                ));
-                pose.bucket.reference_point_m[2] + (r * p.position_m).z
-            })
+            .map(|p| pose.bucket.reference_point_m[2] + (r * p.position_m).z)
             .fold(pose.bucket.cg_m[2], f64::min);
         if low < lim.ground_z_m {
             return Some(Unreachable {
