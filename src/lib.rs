@@ -6,10 +6,12 @@
 //! `node` (ROS 2 adapter) and `record` (MCAP recorder) are thin adapters behind the `node` feature.
 
 pub mod catenary;
+pub mod measured;
 pub mod model;
 pub mod rig;
 pub mod settle;
 pub mod statics;
+pub mod units;
 
 #[cfg(feature = "node")]
 pub mod node;

@@ -1,0 +1,54 @@
+//! Length and angle text: metres by default (`8.0`, `8.0m`) or feet with an `ft` suffix
+//! (`26.25ft`); radians by default (`0.3`, `0.3rad`) or degrees with a `deg` suffix (`15deg`).
+//! Shared by the command line and the measured-pose reader (`crate::measured`).
+
+/// Metres per foot.
+pub const FT: f64 = 0.3048;
+
+/// Parse a length: `8.0`, `8.0m` or `26.25ft` (m).
+pub fn parse_length(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("ft") {
+        (n, FT)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 1.0)
+    } else {
+        (t, 1.0)
+    };
+    let v: f64 = num.trim().parse().map_err(|_| {
+        format!("`{s}` is not a length: write metres (`8.0`, `8.0m`) or feet (`26.25ft`)")
+    })?;
+    Ok(v * scale)
+}
+
+/// Parse an angle in radians, or degrees with a `deg` suffix (rad).
+pub fn parse_angle(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("deg") {
+        (n, std::f64::consts::PI / 180.0)
+    } else if let Some(n) = t.strip_suffix("rad") {
+        (n, 1.0)
+    } else {
+        (t, 1.0)
+    };
+    let v: f64 = num.trim().parse().map_err(|_| {
+        format!("`{s}` is not an angle: write radians (`0.3`) or degrees (`15deg`)")
+    })?;
+    Ok(v * scale)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lengths_and_angles() {
+        assert_eq!(parse_length("8.0"), Ok(8.0));
+        assert_eq!(parse_length("8.0m"), Ok(8.0));
+        assert!((parse_length("26.25ft").unwrap_or(0.0) - 8.001).abs() < 1e-12);
+        assert!(parse_length("eight").is_err());
+        assert!((parse_angle("180deg").unwrap_or(0.0) - std::f64::consts::PI).abs() < 1e-12);
+        // NaN parses as a number: the command validation refuses it with the field's name.
+        assert!(parse_length("NaN").map(f64::is_nan).unwrap_or(false));
+    }
+}
