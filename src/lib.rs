@@ -6,6 +6,7 @@
 //! `node` (ROS 2 adapter) and `record` (MCAP recorder) are thin adapters behind the `node` feature.
 
 pub mod catenary;
+pub mod chart;
 pub mod measured;
 pub mod model;
 pub mod rig;
@@ -17,3 +18,5 @@ pub mod units;
 pub mod node;
 #[cfg(feature = "node")]
 pub mod record;
+#[cfg(feature = "node")]
+pub mod replay;

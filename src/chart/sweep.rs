@@ -1,0 +1,219 @@
+//! The sweep: one warm-started `Simulator` per hoist length, the hoist lengths in parallel.
+
+use super::point::ChartPoint;
+use crate::rig::{ArtificialPreset, Payload, RigSpec};
+use crate::settle::{Command, CommandError, SimError, Simulator};
+use crate::statics::StaticOptions;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// How every point's equilibrium is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// `Simulator::settle_static`: the static solve (`statics::solve`, warm from the previous
+    /// point, cold from slack if that fails), then the settle loop's rest check with f_T = 0
+    /// (held for `ChartSpec::rest_hold_s`).
+    Static,
+    /// `Simulator::settle`: the paper's damped RK4 settle from the previous point's rest.
+    Dynamic,
+}
+
+impl Method {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Static => "static",
+            Method::Dynamic => "dynamic",
+        }
+    }
+}
+
+/// What to chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartSpec {
+    /// Hoist lengths from the drum (m), one cycle each.
+    pub hoist_m: Vec<f64>,
+    /// Drag lengths from the drum (m), swept in this order in every cycle.
+    pub drag_m: Vec<f64>,
+    /// Boom azimuth (rad).
+    pub azimuth_rad: f64,
+    /// Payload in the bucket; `None`: the rig file's.
+    pub payload: Option<Payload>,
+    pub method: Method,
+    /// How long the rest check must hold (s); `None`: `STATIC_REST_HOLD_S` for the static
+    /// method, the rig's `settle.rest_hold_s` for the dynamic one.
+    pub rest_hold_s: Option<f64>,
+}
+
+/// The static method's rest check by default: one RK4 step of the dynamic model, with its own
+/// forces, on the solved state (hold 0 s). The solved state has zero velocities and a residual
+/// of about 1e-10 of the rig weight against the rest bound of 1e-6, so holding it longer adds
+/// no check but 2,500 steps a point: the rig's 0.1 s hold (what `settle --method static` runs)
+/// passed at every point of the paper's three cycles with the same poses, at ten times the cost.
+pub const STATIC_REST_HOLD_S: f64 = 0.0;
+
+/// A machine point (boom point, fairlead) at the chart's azimuth (world, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MachinePoint {
+    pub name: String,
+    pub position_m: [f64; 3],
+}
+
+/// The points of one hoist length, in sweep order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Cycle {
+    pub hoist_m: f64,
+    pub points: Vec<ChartPoint>,
+}
+
+/// A pose chart.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Chart {
+    pub method: Method,
+    pub azimuth_rad: f64,
+    /// The rest check's hold used at every point (s).
+    pub rest_hold_s: f64,
+    /// The rig's segments, in the order of every point's `segments`.
+    pub segment_names: Vec<String>,
+    pub machine: Vec<MachinePoint>,
+    /// One per hoist length, in the order given.
+    pub cycles: Vec<Cycle>,
+}
+
+impl Chart {
+    /// Every point, cycle by cycle.
+    pub fn points(&self) -> impl Iterator<Item = &ChartPoint> {
+        self.cycles.iter().flat_map(|c| c.points.iter())
+    }
+}
+
+/// Why a chart could not be run at all (a point that fails is marked, not an error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ChartError {
+    #[error("no hoist length to chart")]
+    NoHoist,
+    #[error("no drag length to chart")]
+    NoDrag,
+    #[error("hoist {hoist_m} m, drag {drag_m} m: {error}")]
+    Command {
+        hoist_m: f64,
+        drag_m: f64,
+        error: CommandError,
+    },
+    #[error(transparent)]
+    Simulator(#[from] SimError),
+}
+
+fn command(spec: &ChartSpec, hoist_m: f64, drag_m: f64) -> Command {
+    Command {
+        hoist_length_m: hoist_m,
+        drag_length_m: drag_m,
+        boom_azimuth_rad: spec.azimuth_rad,
+        payload: spec.payload,
+    }
+}
+
+/// Check every command against the rig's limits before any settle.
+fn validate(rig: &RigSpec, spec: &ChartSpec) -> Result<(), ChartError> {
+    if spec.hoist_m.is_empty() {
+        return Err(ChartError::NoHoist);
+    }
+    if spec.drag_m.is_empty() {
+        return Err(ChartError::NoDrag);
+    }
+    for &h in &spec.hoist_m {
+        for &d in &spec.drag_m {
+            command(spec, h, d)
+                .validate(&rig.limits)
+                .map_err(|error| ChartError::Command {
+                    hoist_m: h,
+                    drag_m: d,
+                    error,
+                })?;
+        }
+    }
+    Ok(())
+}
+
+/// The machine points and segment names, from a simulator at the chart's azimuth.
+fn layout(sim: &mut Simulator) -> (Vec<String>, Vec<MachinePoint>) {
+    let pose = sim.pose();
+    let names = pose.segments.iter().map(|s| s.name.clone()).collect();
+    let machine = pose
+        .machine
+        .iter()
+        .map(|m| MachinePoint {
+            name: m.name.clone(),
+            position_m: m.position_m,
+        })
+        .collect();
+    (names, machine)
+}
+
+/// One cycle: the drag lengths in order, each warm-started from the last.
+fn cycle(
+    rig: &RigSpec,
+    preset: &ArtificialPreset,
+    spec: &ChartSpec,
+    hoist_m: f64,
+    done: &(dyn Fn(&ChartPoint) + Sync),
+) -> Result<Cycle, ChartError> {
+    let first = command(spec, hoist_m, spec.drag_m[0]);
+    let mut sim = Simulator::new(rig.clone(), preset.clone(), &first)?;
+    let opts = StaticOptions::default();
+    let mut points = Vec::with_capacity(spec.drag_m.len());
+    for (k, &d) in spec.drag_m.iter().enumerate() {
+        if k > 0 {
+            let cmd = command(spec, hoist_m, d);
+            sim.command(&cmd).map_err(|error| ChartError::Command {
+                hoist_m,
+                drag_m: d,
+                error,
+            })?;
+        }
+        match spec.method {
+            Method::Static => sim.settle_static(&opts),
+            Method::Dynamic => sim.settle(),
+        };
+        let p = ChartPoint::from_equilibrium(&sim.equilibrium());
+        done(&p);
+        points.push(p);
+    }
+    Ok(Cycle { hoist_m, points })
+}
+
+/// Run the chart: every hoist length's cycle, in parallel on the current rayon pool (install
+/// one to choose the number of threads). `done` is called after every point, from the worker
+/// threads.
+pub fn run(
+    rig: &RigSpec,
+    preset: &ArtificialPreset,
+    spec: &ChartSpec,
+    done: &(dyn Fn(&ChartPoint) + Sync),
+) -> Result<Chart, ChartError> {
+    validate(rig, spec)?;
+    let hold = match (spec.rest_hold_s, spec.method) {
+        (Some(h), _) => h,
+        (None, Method::Static) => STATIC_REST_HOLD_S,
+        (None, Method::Dynamic) => rig.settle.rest_hold_s,
+    };
+    let mut rig = rig.clone();
+    rig.settle.rest_hold_s = hold;
+    let rig = &rig;
+    let cycles: Vec<Cycle> = spec
+        .hoist_m
+        .par_iter()
+        .map(|&h| cycle(rig, preset, spec, h, done))
+        .collect::<Result<_, _>>()?;
+    let first = command(spec, spec.hoist_m[0], spec.drag_m[0]);
+    let mut sim = Simulator::new(rig.clone(), preset.clone(), &first)?;
+    let (segment_names, machine) = layout(&mut sim);
+    Ok(Chart {
+        method: spec.method,
+        azimuth_rad: spec.azimuth_rad,
+        rest_hold_s: hold,
+        segment_names,
+        machine,
+        cycles,
+    })
+}
