@@ -8,8 +8,8 @@
 # Units: SI (m, s, rad, Hz). Every value below is the built-in default; delete a line to keep
 # the default, change it to override. Most can also be changed at run time:
 #   ros2 param set /dragline/dragline_equilibrium preset paper
-# (rig_file, preset, speeds and settle.* take effect on the next command; initial.* and
-# service_mapping are read-only after startup).
+# (rig_file, preset, speeds and settle.* take effect on the next command; initial.*,
+# service_mapping and the recording parameters are read-only after startup).
 /dragline/dragline_equilibrium:
   ros__parameters:
     # Rig file (YAML, schema dragline-rig/1); empty: the embedded reference rig.
@@ -41,3 +41,11 @@
       boom_azimuth: 0.0
     # ~/settle on the wire: cyclone (rmw_cyclonedds_cpp clients) or enhanced (rmw_fastrtps).
     service_mapping: cyclone
+    # Record every message received and published to an MCAP bag (rosbag2 layout), one file
+    # per run named by its UTC start: <bag_directory>/dragline_<YYYYMMDDTHHMMSSZ>_<n>.mcap.
+    record: true
+    bag_directory: ./bags/
+    # Roll over to the next file (n + 1) at this size (bytes) / once a file spans this long (s);
+    # 0: no limit (rosbag2's max_bag_size and max_bag_duration).
+    max_bag_size: 0
+    max_bag_duration: 0.0

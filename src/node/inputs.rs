@@ -10,7 +10,7 @@ use tokio::sync::mpsc;
 
 use crate::node::commands::CommandUpdate;
 use crate::node::interface::{self, COMMAND_QOS};
-use crate::node::msgs::{Command as CommandMsg, Float64, RosType};
+use crate::node::msgs::{Command as CommandMsg, Float64, MessageStamp, RosType};
 use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::outputs::InputEvent;
 use crate::node::run::NodeError;
@@ -18,11 +18,11 @@ use crate::node::tap::{now_ns, Direction, TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
 
 /// A message type that carries a command update.
-pub trait CommandMessage: RosType + serde::de::DeserializeOwned + serde::Serialize + Send {
+pub trait CommandMessage:
+    RosType + MessageStamp + serde::de::DeserializeOwned + serde::Serialize + Send
+{
     /// The update, given which topic it came on.
     fn update(&self, kind: InputKind) -> CommandUpdate;
-    /// The sender's stamp, if the message has one (ns since the epoch).
-    fn stamp_ns(&self) -> Option<i64>;
 }
 
 /// Which command topic.
@@ -47,9 +47,6 @@ impl CommandMessage for Float64 {
             InputKind::Azimuth | InputKind::Full => CommandUpdate::Azimuth(self.data),
         }
     }
-    fn stamp_ns(&self) -> Option<i64> {
-        None
-    }
 }
 
 impl CommandMessage for CommandMsg {
@@ -59,10 +56,6 @@ impl CommandMessage for CommandMsg {
             drag_length_m: self.drag_length,
             boom_azimuth_rad: self.boom_azimuth,
         }
-    }
-    fn stamp_ns(&self) -> Option<i64> {
-        let t = self.header.stamp.to_nanos();
-        (t != 0).then_some(t)
     }
 }
 
@@ -116,14 +109,13 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
             };
             let sent_ns = info
                 .source_timestamp()
-                .map(|t| t.to_nanos())
+                .and_then(|t| u64::try_from(t.to_nanos()).ok())
                 .filter(|t| *t > 0);
-            tap.message(&self.topic, &msg, sent_ns.map(|t| t as u64));
+            // Publish time: the message's own stamp, else the sender's source timestamp.
+            let stamp = msg.stamp_ns().or(sent_ns);
+            tap.message(&self.topic, &msg, stamp);
             let update = msg.update(self.kind);
-            let stamp = msg
-                .stamp_ns()
-                .or(sent_ns)
-                .unwrap_or_else(|| now_ns() as i64);
+            let stamp = i64::try_from(stamp.unwrap_or_else(now_ns)).unwrap_or(i64::MAX);
             if let Err(rejection) = worker.submit(update, Arc::clone(&self.source), stamp) {
                 let _ = events
                     .send(InputEvent::Rejected {

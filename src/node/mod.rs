@@ -10,7 +10,8 @@
 //! - [`publish`]: equilibrium → ROS messages (SI, REP 103, frame `world`);
 //! - [`outputs`]: the publishers and when they publish; [`rosout`]: log lines;
 //! - [`inputs`]: the command subscriptions; [`service`]: `~/settle`;
-//! - [`tap`]: the one point every received and published message passes through (recorder);
+//! - [`tap`]: the one point every received and published message passes through;
+//! - [`recording`]: the MCAP recorder on the tap point, its metadata and its reports;
 //! - [`run`]: startup, the event loop, shutdown on SIGINT/SIGTERM.
 
 pub mod commands;
@@ -23,6 +24,7 @@ pub mod names;
 pub mod outputs;
 pub mod params;
 pub mod publish;
+pub mod recording;
 pub mod ros_args;
 pub mod rosout;
 pub mod run;

@@ -7,8 +7,10 @@
 //! - not converged: `state` with `report.converged` false (nothing else: the other latched
 //!   topics keep the last converged answer), a `/rosout` warning;
 //! - rejected: a `/rosout` warning naming the value and the limit, nothing else published;
-//! - `/diagnostics`: two entries, `<node>: settle` and `<node>: command`, on every change (at
-//!   most every 100 ms while retargeting) and once a second;
+//! - `/diagnostics`: three entries, `<node>: settle`, `<node>: command` and `<node>: recorder`
+//!   (state, file, counts, drops), on every change (at most every 100 ms while retargeting) and
+//!   once a second;
+//! - recorder problems (queue full, unwritable directory, full disk): one `/rosout` line each;
 //! - `/tf` again at the `tf_rate` parameter, so tf listeners keep the frames.
 
 use std::collections::BTreeMap;
@@ -24,6 +26,7 @@ use crate::node::msgs::{
 use crate::node::names::NameResolver;
 use crate::node::params::{read, SharedSettings};
 use crate::node::publish;
+use crate::node::recording::NodeRecording;
 use crate::node::rosout::{logger_name, Rosout};
 use crate::node::run::NodeError;
 use crate::node::tap::{TapPoint, TappedPublisher};
@@ -72,6 +75,7 @@ pub struct Outputs {
     rosout: Rosout,
     diag_settle: DiagnosticStatus,
     diag_command: DiagnosticStatus,
+    recording: NodeRecording,
     diag_sent: Option<Instant>,
     diag_dirty: bool,
     last_tf: Option<TFMessage>,
@@ -80,7 +84,7 @@ pub struct Outputs {
     pub settled_count: u64,
 }
 
-fn create<M: crate::node::msgs::RosType + serde::Serialize>(
+fn create<M: crate::node::msgs::RosType + crate::node::msgs::MessageStamp + serde::Serialize>(
     node: &mut ros2_client::Node,
     resolver: &NameResolver,
     relative: &str,
@@ -94,12 +98,14 @@ fn create<M: crate::node::msgs::RosType + serde::Serialize>(
 impl Outputs {
     /// Creates every publisher: the latched ones, `~/transient`, `/tf`, `/diagnostics`, one
     /// `tension/<segment>` per segment of the startup rig, and `/rosout` unless `rosout` is false.
+    /// `recording` is watched for the `/rosout` reports and the `<node>: recorder` diagnostics.
     pub fn create(
         node: &mut ros2_client::Node,
         resolver: &NameResolver,
         settings: &SharedSettings,
         tap: &TapPoint,
         rosout: bool,
+        recording: NodeRecording,
     ) -> Result<Outputs, NodeError> {
         let s = read(settings);
         let mut tensions = BTreeMap::new();
@@ -142,6 +148,7 @@ impl Outputs {
                 &hw,
                 vec![],
             ),
+            recording,
             node_name,
             resolver: resolver.clone(),
             tap: tap.clone(),
@@ -173,8 +180,10 @@ impl Outputs {
         }
     }
 
-    /// Publishes what is due (see [`Outputs::next_deadline`]).
+    /// Publishes what is due (see [`Outputs::next_deadline`]), and reports what the recorder
+    /// has run into since the last look.
     pub async fn on_timer(&mut self) {
+        self.watch_recorder().await;
         let now = Instant::now();
         let hz = read(&self.settings).tf_rate_hz;
         if hz > 0.0 && now >= self.last_tf_sent + Duration::from_secs_f64(1.0 / hz) {
@@ -200,13 +209,42 @@ impl Outputs {
         }
     }
 
+    /// The recorder's news on `/rosout` (each problem once); a changed level is sent at once.
+    async fn watch_recorder(&mut self) {
+        let poll = self.recording.poll(&read(&self.settings));
+        for (level, msg) in poll.logs {
+            self.rosout.log(level, &msg).await;
+        }
+        if poll.changed {
+            self.diag_dirty = true;
+        }
+    }
+
+    /// The recording, for the shutdown to finish it.
+    pub fn recording_mut(&mut self) -> &mut NodeRecording {
+        &mut self.recording
+    }
+
     async fn send_diagnostics(&mut self) {
+        let hw = read(&self.settings).rig.name.clone();
+        let (level, message, values) = self.recording.diagnostic();
+        let recorder = publish::diagnostic(
+            level,
+            &format!("{}: recorder", self.node_name),
+            message,
+            &hw,
+            values,
+        );
         let msg = DiagnosticArray {
             header: Header {
                 stamp: Time::now(),
                 frame_id: String::new(),
             },
-            status: vec![self.diag_settle.clone(), self.diag_command.clone()],
+            status: vec![
+                self.diag_settle.clone(),
+                self.diag_command.clone(),
+                recorder,
+            ],
         };
         self.diagnostics.publish(msg).await;
         self.diag_sent = Some(Instant::now());

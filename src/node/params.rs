@@ -6,7 +6,8 @@
 //! - `rig_file`, `preset`, `reel_speed`, `swing_speed` and `settle.*`: on the next command (a
 //!   settle in progress keeps what it started with; a new rig cold-starts at that command);
 //! - `transient_rate`, `tf_rate`, `world_frame`, `frame_prefix`: at once;
-//! - `initial.*` and `service_mapping`: read-only after startup (set them with `-p` or a
+//! - `initial.*`, `service_mapping` and the recording ones (`record`, `bag_directory`,
+//!   `max_bag_size`, `max_bag_duration`): read-only after startup (set them with `-p` or a
 //!   params file).
 //!
 //! Startup values: each parameter's default (from the rig given with `--rig`, or the embedded
@@ -75,6 +76,32 @@ pub struct Settings {
     pub initial: Command,
     /// `service_mapping`.
     pub service_mapping: ServiceMappingChoice,
+    /// `record`, `bag_directory`, `max_bag_size`, `max_bag_duration`.
+    pub recording: RecordingSettings,
+}
+
+/// The recording parameters (rosbag2's names for the roll-over limits).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordingSettings {
+    /// `record`: whether every message is recorded to a bag.
+    pub record: bool,
+    /// `bag_directory`: where the bag files go (created if missing).
+    pub bag_directory: String,
+    /// `max_bag_size`: roll over to a new file at this size, bytes; 0: no limit.
+    pub max_bag_size_bytes: u64,
+    /// `max_bag_duration`: roll over once a file spans this long, s; 0: no limit.
+    pub max_bag_duration_s: f64,
+}
+
+impl Default for RecordingSettings {
+    fn default() -> Self {
+        RecordingSettings {
+            record: true,
+            bag_directory: "./bags/".into(),
+            max_bag_size_bytes: 0,
+            max_bag_duration_s: 0.0,
+        }
+    }
 }
 
 /// Settings shared between the parameter callbacks, the worker and the publishers.
@@ -95,6 +122,10 @@ pub enum ParamKind {
     Double,
     /// `string`.
     String,
+    /// `bool`.
+    Bool,
+    /// `integer`.
+    Integer,
 }
 
 /// One declared parameter, for documentation and for the startup table.
@@ -245,6 +276,34 @@ pub const PARAMETERS: &[ParamDoc] = &[
         true,
         "`~/settle` wire mapping: `cyclone` (rmw_cyclonedds) or `enhanced` (rmw_fastrtps)"
     ),
+    doc!(
+        "record",
+        Bool,
+        "",
+        true,
+        "record every message received and published to an MCAP bag"
+    ),
+    doc!(
+        "bag_directory",
+        String,
+        "",
+        true,
+        "directory of the bag files (created if missing)"
+    ),
+    doc!(
+        "max_bag_size",
+        Integer,
+        "bytes",
+        true,
+        "roll over to a new bag file at this size; 0: no limit"
+    ),
+    doc!(
+        "max_bag_duration",
+        Double,
+        "s",
+        true,
+        "roll over to a new bag file once one spans this long; 0: no limit"
+    ),
 ];
 
 /// Looks a parameter up by name.
@@ -292,12 +351,13 @@ impl Settings {
             frame_prefix: String::new(),
             initial: PAPER_INITIAL,
             service_mapping: ServiceMappingChoice::Cyclone,
+            recording: RecordingSettings::default(),
         })
     }
 
     /// The current value of a declared parameter.
     pub fn get(&self, name: &str) -> Option<ParameterValue> {
-        use ParameterValue::{Double as D, String as S};
+        use ParameterValue::{Boolean as B, Double as D, Integer as I, String as S};
         Some(match name {
             "rig_file" => S(self.rig_file.clone()),
             "preset" => S(self.preset.clone()),
@@ -316,6 +376,12 @@ impl Settings {
             "initial.drag_length" => D(self.initial.drag_length_m),
             "initial.boom_azimuth" => D(self.initial.boom_azimuth_rad),
             "service_mapping" => S(self.service_mapping.as_str().into()),
+            "record" => B(self.recording.record),
+            "bag_directory" => S(self.recording.bag_directory.clone()),
+            "max_bag_size" => {
+                I(i64::try_from(self.recording.max_bag_size_bytes).unwrap_or(i64::MAX))
+            }
+            "max_bag_duration" => D(self.recording.max_bag_duration_s),
             _ => return None,
         })
     }
@@ -347,7 +413,39 @@ impl Settings {
                 };
                 self.apply_string(name, v)
             }
+            ParamKind::Bool => {
+                let ParameterValue::Boolean(v) = value else {
+                    return Err(format!("parameter '{name}' is a bool, got {value:?}"));
+                };
+                self.apply_bool(name, *v)
+            }
+            ParamKind::Integer => {
+                let ParameterValue::Integer(v) = value else {
+                    return Err(format!("parameter '{name}' is an integer, got {value:?}"));
+                };
+                self.apply_integer(name, *v, doc.unit)
+            }
         }
+    }
+
+    fn apply_bool(&mut self, name: &str, v: bool) -> Result<(), String> {
+        match name {
+            "record" => self.recording.record = v,
+            _ => return Err(format!("'{name}' is not a bool parameter")),
+        }
+        Ok(())
+    }
+
+    fn apply_integer(&mut self, name: &str, v: i64, unit: &str) -> Result<(), String> {
+        match name {
+            "max_bag_size" => {
+                self.recording.max_bag_size_bytes = u64::try_from(v).map_err(|_| {
+                    format!("parameter '{name}' = {v} {unit}: must be >= 0 (0: no limit)")
+                })?
+            }
+            _ => return Err(format!("'{name}' is not an integer parameter")),
+        }
+        Ok(())
     }
 
     fn apply_double(&mut self, name: &str, v: f64, unit: &str) -> Result<(), String> {
@@ -396,6 +494,14 @@ impl Settings {
             "initial.hoist_length" => self.initial.hoist_length_m = finite(v)?,
             "initial.drag_length" => self.initial.drag_length_m = finite(v)?,
             "initial.boom_azimuth" => self.initial.boom_azimuth_rad = finite(v)?,
+            "max_bag_duration" => {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(format!(
+                        "parameter '{name}' = {v} s: must be finite and >= 0 (0: no limit)"
+                    ));
+                }
+                self.recording.max_bag_duration_s = v
+            }
             _ => return Err(format!("'{name}' is not a double parameter")),
         }
         Ok(())
@@ -432,6 +538,14 @@ impl Settings {
                     ))
                     }
                 }
+            }
+            "bag_directory" => {
+                if v.is_empty() {
+                    return Err(format!(
+                        "parameter '{name}' must not be empty (use `record:=false` to record nothing)"
+                    ));
+                }
+                self.recording.bag_directory = v.to_owned();
             }
             _ => return Err(format!("'{name}' is not a string parameter")),
         }
@@ -664,5 +778,50 @@ mod tests {
         assert_eq!(unknown, vec!["not_ours".to_string()]);
         o.insert("world_frame".to_string(), ParamValue::Integer(3));
         assert!(startup_settings(None, None, &o).is_err());
+    }
+
+    #[test]
+    fn recording_parameters_default_on_and_check_their_rules() {
+        let (s, _) = startup_settings(None, None, &BTreeMap::new()).expect("defaults");
+        assert_eq!(s.recording, RecordingSettings::default());
+        assert!(s.recording.record);
+        assert_eq!(s.recording.bag_directory, "./bags/");
+        let mut o = BTreeMap::new();
+        o.insert("record".to_string(), ParamValue::Bool(false));
+        o.insert(
+            "bag_directory".to_string(),
+            ParamValue::String("/tmp/b".into()),
+        );
+        o.insert("max_bag_size".to_string(), ParamValue::Integer(4096));
+        o.insert("max_bag_duration".to_string(), ParamValue::Integer(2));
+        let (s, unknown) = startup_settings(None, None, &o).expect("valid");
+        assert!(unknown.is_empty());
+        assert_eq!(
+            s.recording,
+            RecordingSettings {
+                record: false,
+                bag_directory: "/tmp/b".into(),
+                max_bag_size_bytes: 4096,
+                max_bag_duration_s: 2.0,
+            }
+        );
+        for (name, bad) in [
+            ("max_bag_size", ParamValue::Integer(-1)),
+            ("max_bag_duration", ParamValue::Double(-0.5)),
+            ("bag_directory", ParamValue::String(String::new())),
+            ("record", ParamValue::String("yes please".into())),
+        ] {
+            let mut o = BTreeMap::new();
+            o.insert(name.to_string(), bad);
+            let e = startup_settings(None, None, &o)
+                .expect_err(name)
+                .to_string();
+            assert!(e.contains(name), "{e}");
+        }
+        let mut s = s;
+        assert!(s
+            .apply("record", &ParameterValue::Boolean(true), Phase::Runtime)
+            .expect_err("read-only")
+            .contains("read-only"));
     }
 }

@@ -3,12 +3,15 @@
 //! Startup order: signal handlers (so an early Ctrl-C is still a clean exit), names from the
 //! ROS arguments, parameters, the DDS context from the environment, the node and its spinner
 //! (parameter services, discovery), the publishers, the worker (which starts the cold settle at
-//! `initial.*`), the subscriptions and the `~/settle` server. Then one loop on the main task
-//! turns worker and subscription events into publications and sends the timed ones.
+//! `initial.*`), the subscriptions and the `~/settle` server. The recorder (parameter
+//! `record`, on by default) is attached to the tap point before the first publisher exists.
+//! Then one loop on the main task turns worker and subscription events into publications and
+//! sends the timed ones.
 //!
 //! Shutdown: the loop ends at the signal, the worker thread stops after its current chunk
 //! (about a millisecond), service settles stop at their next check, the tasks are dropped, the
-//! node and the participant go. Well under a second; exit status 0.
+//! recorder writes what is queued and finishes its file (summary section), the node and the
+//! participant go. Well under a second; exit status 0.
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -25,6 +28,7 @@ use crate::node::msgs::{settle_service_type_name, Log, SettleRequest, SettleResp
 use crate::node::names::{to_ros2_client_name, NameError};
 use crate::node::outputs::Outputs;
 use crate::node::params::{self, ParamsError};
+use crate::node::recording::{NodeIdentity, NodeRecording};
 use crate::node::ros_args::{LogSeverity, RosArgs};
 use crate::node::service::SettleService;
 use crate::node::tap::TapPoint;
@@ -73,6 +77,9 @@ pub enum NodeError {
     /// The async runtime or a signal handler.
     #[error("{0}")]
     Io(#[from] std::io::Error),
+    /// The recorder could not be started (its thread, or an invalid setting).
+    #[error("{0}")]
+    Record(#[from] crate::record::RecordError),
 }
 
 impl NodeError {
@@ -150,12 +157,13 @@ pub fn main(args: &NodeArgs, ros: RosArgs) -> ExitCode {
 }
 
 /// The node, with the settle method `factory`, until a signal. Every message it receives or
-/// publishes goes through `tap` (attach a recorder there: `tap.attach(Arc::new(handle))`).
+/// publishes goes through `tap`, to which the node attaches its own recorder (parameter
+/// `record`) next to whatever the caller attached.
 pub async fn run(
     args: &NodeArgs,
     ros: &RosArgs,
     factory: EngineFactory,
-    tap: TapPoint,
+    mut tap: TapPoint,
 ) -> Result<(), NodeError> {
     let mut sigint = signal(SignalKind::interrupt())?;
     let mut sigterm = signal(SignalKind::terminate())?;
@@ -187,12 +195,24 @@ pub async fn run(
         }
     });
 
+    let recording = NodeRecording::start(
+        &params::read(&settings),
+        NodeIdentity {
+            name: resolver.node_name().to_owned(),
+            namespace: resolver.namespace().to_owned(),
+            fully_qualified_name: fqn.clone(),
+        },
+    )?;
+    if let Some(handle) = recording.handle() {
+        tap.attach(Arc::new(handle));
+    }
     let mut outputs = Outputs::create(
         &mut node,
         &resolver,
         &settings,
         &tap,
         ros.rosout_logs != Some(false),
+        recording,
     )?;
     for name in unknown {
         outputs
@@ -273,7 +293,19 @@ pub async fn run(
     for t in &tasks {
         t.abort();
     }
+    for t in tasks {
+        // An aborted task ends at its next await point; a tap call in progress completes.
+        let _ = t.await;
+    }
+    let mut recording = std::mem::replace(outputs.recording_mut(), NodeRecording::disabled());
     drop(outputs);
+    let finished = tokio::task::spawn_blocking(move || recording.finish()).await;
+    match finished {
+        Ok(Some(Ok(status))) => tracing::info!("bag finished: {}", status.summary_line()),
+        Ok(Some(Err(e))) => tracing::error!("the last bag file has no summary: {e}"),
+        Ok(None) => {}
+        Err(e) => tracing::error!("the recorder did not finish: {e}"),
+    }
     // Dropping the node tells the spinner to stop; give it a moment to do so.
     drop(node);
     if tokio::time::timeout(Duration::from_millis(200), spin)

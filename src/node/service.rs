@@ -18,7 +18,7 @@ use tokio::sync::{mpsc, Semaphore};
 
 use crate::node::engine::SettleEngine;
 use crate::node::interface::SERVICE_QOS;
-use crate::node::msgs::{SettleRequest, SettleResponse, Time};
+use crate::node::msgs::{MessageStamp, SettleRequest, SettleResponse, Time};
 use crate::node::outputs::InputEvent;
 use crate::node::params::{read, SharedSettings};
 use crate::node::publish;
@@ -85,7 +85,7 @@ impl SettleService {
                     let me = Arc::clone(&this);
                     tokio::spawn(async move {
                         let resp = me.answer(&req).await;
-                        me.tap.message(&me.response_topic, &resp, None);
+                        me.tap.message(&me.response_topic, &resp, resp.stamp_ns());
                         if let Err(e) = me.server.async_send_response(id, resp).await {
                             me.log(
                                 crate::node::msgs::Log::WARN,

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use crate::node::interface::Qos;
-use crate::node::msgs::{to_cdr, RosType};
+use crate::node::msgs::{to_cdr, MessageStamp, RosType};
 use crate::record::{offered_qos_profiles_yaml, QosYamlStyle, RecorderHandle, TopicInfo};
 
 /// Which way a message went.
@@ -126,7 +126,7 @@ pub struct TappedPublisher<M: Serialize> {
     tap: TapPoint,
 }
 
-impl<M: Serialize + RosType> TappedPublisher<M> {
+impl<M: Serialize + RosType + MessageStamp> TappedPublisher<M> {
     /// Creates the publisher on `node` for fully qualified topic `name`.
     pub fn create(
         node: &mut ros2_client::Node,
@@ -154,9 +154,9 @@ impl<M: Serialize + RosType> TappedPublisher<M> {
         &self.topic.info.topic
     }
 
-    /// Taps and publishes `msg`.
+    /// Taps (publish time: the message's stamp, else now) and publishes `msg`.
     pub async fn publish(&self, msg: M) {
-        self.tap.message(&self.topic, &msg, None);
+        self.tap.message(&self.topic, &msg, msg.stamp_ns());
         if let Err(e) = self.publisher.async_publish(msg).await {
             tracing::warn!("publish on {} failed, message dropped: {e}", self.name());
         }
@@ -164,7 +164,7 @@ impl<M: Serialize + RosType> TappedPublisher<M> {
 
     /// Taps and publishes `msg` without waiting (for threads outside the executor).
     pub fn publish_now(&self, msg: M) {
-        self.tap.message(&self.topic, &msg, None);
+        self.tap.message(&self.topic, &msg, msg.stamp_ns());
         if let Err(e) = self.publisher.publish(msg) {
             tracing::warn!("publish on {} failed, message dropped: {e}", self.name());
         }

@@ -621,12 +621,23 @@ impl Worker {
         false
     }
 
-    /// Finishes the current file and opens the next one, re-registering every topic and
-    /// metadata record, before the next message is written.
+    /// Opens the next file, re-registering every topic and metadata record, then finishes the
+    /// current one (summary): there is always a file open, and the message that triggered the
+    /// roll-over goes to the new file.
     fn roll(&mut self) {
-        // An error is in the status; the next file is opened regardless.
-        let _ = self.close_current();
-        if self.open_next_file() {
+        if let Some(w) = &mut self.current {
+            if let Err(err) = w.flush() {
+                // The error is in the status; the next file is opened regardless.
+                let _ = self.fail(err, 0);
+            }
+        }
+        let old = self.current.take();
+        self.oldest_pending = None;
+        let opened = self.open_next_file();
+        if let Some(old) = old {
+            let _ = self.finish_writer(old);
+        }
+        if opened {
             self.side.rollovers += 1;
         }
     }
@@ -643,6 +654,11 @@ impl Worker {
         };
         self.oldest_pending = None;
         self.side.current_file = None;
+        self.finish_writer(writer)
+    }
+
+    /// Writes the summary of a flushed file and adds it to the closed files' counts.
+    fn finish_writer(&mut self, writer: BagWriter) -> Result<(), Arc<RecordError>> {
         self.closed_written += writer.messages_written();
         self.closed_flushed += writer.messages_flushed();
         let bytes_before_summary = writer.size_bytes();
@@ -652,7 +668,7 @@ impl Worker {
                 Ok(())
             }
             Err(err) => {
-                // Every message was flushed above: only the summary is missing.
+                // Every message was flushed before: only the summary is missing.
                 self.closed_bytes += bytes_before_summary;
                 let err = Arc::new(err);
                 self.record_error(Arc::clone(&err));

@@ -23,9 +23,11 @@
 //! for both distributions.
 
 mod dragline;
+mod stamp;
 mod standard;
 
 pub use dragline::*;
+pub use stamp::MessageStamp;
 pub use standard::*;
 
 use std::collections::BTreeSet;
