@@ -18,5 +18,3 @@ pub mod units;
 pub mod node;
 #[cfg(feature = "node")]
 pub mod record;
-#[cfg(feature = "node")]
-pub mod replay;
