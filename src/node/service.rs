@@ -61,9 +61,14 @@ impl SettleService {
             worker,
             settings,
             tap,
-            request_topic: TapTopic::new::<SettleRequest>(name, SERVICE_QOS, Direction::Received),
+            // Recorded under the DDS topic names' stems (`rq<name>Request`, `rr<name>Reply`).
+            request_topic: TapTopic::new::<SettleRequest>(
+                &format!("{name}Request"),
+                SERVICE_QOS,
+                Direction::Received,
+            ),
             response_topic: TapTopic::new::<SettleResponse>(
-                name,
+                &format!("{name}Reply"),
                 SERVICE_QOS,
                 Direction::Published,
             ),
