@@ -17,7 +17,7 @@
 //! observable. Blank lines and lines starting with `#` are skipped; cells may be quoted
 //! (RFC 4180). Angles are stored in radians, lengths in metres.
 
-use crate::units::{parse_angle, parse_length};
+use crate::units::{parse_angle, parse_angle_deg, parse_length};
 use std::fmt;
 use std::path::Path;
 
@@ -294,8 +294,7 @@ fn parse_cell(cell: &str, kind: Kind) -> Result<Option<f64>, String> {
     let v = match kind {
         Kind::Length => parse_length(t)?,
         Kind::AngleRad => parse_angle(t)?,
-        Kind::AngleDeg if t.ends_with("deg") || t.ends_with("rad") => parse_angle(t)?,
-        Kind::AngleDeg => parse_angle(&format!("{t}deg"))?,
+        Kind::AngleDeg => parse_angle_deg(t)?,
     };
     if v.is_finite() {
         Ok(Some(v))

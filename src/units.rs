@@ -37,6 +37,20 @@ pub fn parse_angle(s: &str) -> Result<f64, String> {
     Ok(v * scale)
 }
 
+/// Parse an angle in degrees, or with an explicit `deg` or `rad` suffix (rad).
+pub fn parse_angle_deg(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    if t.ends_with("deg") || t.ends_with("rad") {
+        parse_angle(t)
+    } else {
+        parse_angle(&format!("{t}deg")).map_err(|_| {
+            format!(
+                "`{s}` is not an angle: write degrees (`-65`, `-65deg`) or radians (`-1.13rad`)"
+            )
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -47,6 +61,9 @@ mod tests {
         assert_eq!(parse_length("8.0m"), Ok(8.0));
         assert!((parse_length("26.25ft").unwrap_or(0.0) - 8.001).abs() < 1e-12);
         assert!(parse_length("eight").is_err());
+        assert!((parse_angle_deg("180").unwrap_or(0.0) - std::f64::consts::PI).abs() < 1e-12);
+        assert_eq!(parse_angle_deg("-1.5rad"), Ok(-1.5));
+        assert!(parse_angle_deg("half").is_err());
         assert!((parse_angle("180deg").unwrap_or(0.0) - std::f64::consts::PI).abs() < 1e-12);
         // NaN parses as a number: the command validation refuses it with the field's name.
         assert!(parse_length("NaN").map(f64::is_nan).unwrap_or(false));

@@ -1,0 +1,134 @@
+//! Write a calibrated rig file: the input rig's text with the fitted values replaced in place
+//! (comments and layout kept), a generated header, and a read-back check.
+
+use super::fit::Fitted;
+use super::params::{file_entries, Parameter};
+use crate::rig::{parse_rig, RigSpec};
+
+/// Indentation and key of a `key:` line, if it is one.
+fn key_of(line: &str) -> Option<(usize, &str)> {
+    let body = line.trim_start();
+    if body.starts_with('#') || body.starts_with('-') {
+        return None;
+    }
+    let indent = line.len() - body.len();
+    let (key, _) = body.split_once(':')?;
+    let key = key.trim();
+    (!key.is_empty() && !key.contains(' ')).then_some((indent, key))
+}
+
+/// Index of the line holding the key path `path` (block mappings, as rig files are written).
+fn find(lines: &[String], path: &[String]) -> Option<usize> {
+    let mut stack: Vec<(usize, String)> = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let Some((indent, key)) = key_of(line) else {
+            continue;
+        };
+        while stack.last().is_some_and(|(d, _)| *d >= indent) {
+            stack.pop();
+        }
+        stack.push((indent, key.to_string()));
+        if stack.len() == path.len() && stack.iter().zip(path).all(|((_, k), p)| k == p) {
+            return Some(i);
+        }
+    }
+    None
+}
+
+/// Replace the value on `line` (a scalar, or component `comp` of a `[x, y, z]` flow sequence)
+/// by `v`, and its comment by `note`.
+fn rewrite(line: &str, comp: Option<usize>, v: f64, note: &str) -> Option<String> {
+    let (head, rest) = line.split_once(':')?;
+    let value = rest.split('#').next()?.trim();
+    let new_value = match comp {
+        None => {
+            value.parse::<f64>().ok()?;
+            format!("{v}")
+        }
+        Some(c) => {
+            let inner = value.strip_prefix('[')?.strip_suffix(']')?;
+            let mut parts: Vec<String> = inner.split(',').map(|s| s.trim().to_string()).collect();
+            if parts.len() != 3 || parts.iter().any(|p| p.parse::<f64>().is_err()) {
+                return None;
+            }
+            parts[c] = format!("{v}");
+            format!("[{}]", parts.join(", "))
+        }
+    };
+    Some(format!("{head}: {new_value}   # {note}"))
+}
+
+/// The calibrated rig file text: `source_text` (the input rig's YAML) with every fitted value
+/// written in place, `header` lines prepended as comments. Checked by parsing it back and
+/// comparing with `fitted_rig`'s fitted values.
+pub fn calibrated_text(
+    source_text: &str,
+    fitted_rig: &RigSpec,
+    params: &[Parameter],
+    fitted: &[Fitted],
+    header: &[String],
+) -> Result<String, String> {
+    let mut lines: Vec<String> = source_text.lines().map(str::to_string).collect();
+    let mut edited: Vec<Vec<(Option<usize>, f64)>> = vec![Vec::new(); lines.len()];
+    for (p, f) in params.iter().zip(fitted) {
+        for (path, comp, v) in file_entries(fitted_rig, p, f.value) {
+            let i = find(&lines, &path).ok_or_else(|| {
+                format!(
+                    "cannot find `{}` in the rig file's text to write it",
+                    path.join(".")
+                )
+            })?;
+            edited[i].push((comp, v));
+        }
+    }
+    for (i, edits) in edited.iter().enumerate() {
+        for (comp, v) in edits {
+            let note = "fitted by dragline calibrate (m or kg; see the header)";
+            lines[i] = rewrite(&lines[i], *comp, *v, note).ok_or_else(|| {
+                format!(
+                    "line {}: `{}` is not written as a number or an [x, y, z] list; cannot write the fitted value",
+                    i + 1,
+                    lines[i].trim()
+                )
+            })?;
+        }
+    }
+    let mut out: Vec<String> = header.iter().map(|h| format!("# {h}")).collect();
+    out.extend(lines);
+    let text = out.join("\n") + "\n";
+    let back = parse_rig(&text).map_err(|e| format!("the written rig does not load: {e}"))?;
+    for (p, f) in params.iter().zip(fitted) {
+        let got = super::params::get(&back, &p.target);
+        if (got - f.value).abs() > 1e-12 * f.value.abs().max(1.0) {
+            return Err(format!("{} reads back as {got}, not {}", p.name, f.value));
+        }
+    }
+    Ok(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rewrites_in_place() {
+        let text = "machine:\n  boom_point: [1.0, 0.0, 3.0]   # old\n  hoist_reel_offset: 6.858 # x\nbodies:\n  bucket:\n    points:\n      arch: [0.2, 0.0, 0.1]\n";
+        let lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let p = |s: &[&str]| s.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            find(&lines, &p(&["bodies", "bucket", "points", "arch"])),
+            Some(6)
+        );
+        assert_eq!(find(&lines, &p(&["machine", "hoist_reel_offset"])), Some(2));
+        assert_eq!(find(&lines, &p(&["bodies", "arch"])), None);
+        assert_eq!(
+            rewrite(&lines[1], Some(2), 3.5, "n").as_deref(),
+            Some("  boom_point: [1.0, 0.0, 3.5]   # n")
+        );
+        assert_eq!(
+            rewrite(&lines[2], None, 7.0, "n").as_deref(),
+            Some("  hoist_reel_offset: 7   # n")
+        );
+        assert_eq!(rewrite("  a: [1, 2]", Some(0), 1.0, "n"), None);
+    }
+}

@@ -1,0 +1,114 @@
+//! The check of a calibrated rig by the paper's method: the dynamic settle from a slack start at
+//! every measured pose (in parallel), compared with the measurements and the static solves.
+
+use super::fit::Rms;
+use super::observe::{command, observations, Noise, Prediction};
+use crate::measured::MeasuredPose;
+use crate::rig::RigSpec;
+use crate::settle::{find_preset, Simulator};
+use serde::Serialize;
+
+/// The dynamic settle at one measured pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Settled {
+    pub line: usize,
+    pub converged: bool,
+    /// Why the rig refuses the pose (bucket below ground, slack hoist), if it does.
+    pub unreachable: Option<String>,
+    /// Segments with a slack element.
+    pub slack: Vec<String>,
+    pub cg_m: [f64; 3],
+    pub carry_angle_deg: f64,
+}
+
+impl Settled {
+    /// Usable as an equilibrium: at rest, reachable, every segment taut.
+    pub fn ok(&self) -> bool {
+        self.converged && self.unreachable.is_none() && self.slack.is_empty()
+    }
+}
+
+/// Settle `rig` (its default preset) at every pose, on up to `threads` threads.
+pub fn settle_all(
+    rig: &RigSpec,
+    poses: &[MeasuredPose],
+    threads: usize,
+) -> Result<Vec<Settled>, String> {
+    let preset = find_preset(rig, None).map_err(|e| e.to_string())?;
+    let one = |p: &MeasuredPose| -> Result<Settled, String> {
+        let mut sim = Simulator::new(rig.clone(), preset.clone(), &command(p))
+            .map_err(|e| format!("line {}: {e}", p.line))?;
+        let report = sim.settle();
+        let eq = sim.equilibrium();
+        Ok(Settled {
+            line: p.line,
+            converged: report.converged,
+            unreachable: eq.unreachable.map(|u| u.reason),
+            slack: eq
+                .pose
+                .segments
+                .iter()
+                .filter(|s| s.slack)
+                .map(|s| s.name.clone())
+                .collect(),
+            cg_m: eq.pose.bucket.cg_m,
+            carry_angle_deg: eq.pose.carry_angle_deg,
+        })
+    };
+    let threads = threads.clamp(1, poses.len().max(1));
+    let chunk = poses.len().div_ceil(threads).max(1);
+    let results: Vec<Result<Vec<Settled>, String>> = std::thread::scope(|s| {
+        let handles: Vec<_> = poses
+            .chunks(chunk)
+            .map(|c| s.spawn(move || c.iter().map(one).collect::<Result<Vec<_>, _>>()))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err("a settle thread panicked".into()))
+            })
+            .collect()
+    });
+    let mut out = Vec::with_capacity(poses.len());
+    for r in results {
+        out.extend(r?);
+    }
+    Ok(out)
+}
+
+/// The settled poses as predictions (for residuals against the measurements).
+pub fn as_predictions(settled: &[Settled]) -> Vec<Prediction> {
+    settled
+        .iter()
+        .map(|s| Prediction {
+            cg_m: s.cg_m,
+            carry_angle_rad: s.carry_angle_deg.to_radians(),
+            slack: s.slack.clone(),
+        })
+        .collect()
+}
+
+/// RMS errors of settled poses against the measurements (m, deg).
+pub fn settled_rms(poses: &[MeasuredPose], settled: &[Settled]) -> Rms {
+    let noise = Noise {
+        position_m: 1.0,
+        angle_rad: 1.0,
+    };
+    super::fit::rms(&observations(poses, noise), &as_predictions(settled))
+}
+
+/// Largest differences between settled and static poses: (CG distance m, carry angle deg).
+pub fn largest_difference(settled: &[Settled], statics: &[Prediction]) -> (f64, f64) {
+    settled
+        .iter()
+        .zip(statics)
+        .fold((0.0, 0.0), |(dp, da), (s, p)| {
+            let d = (0..3)
+                .map(|k| (s.cg_m[k] - p.cg_m[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let a = (s.carry_angle_deg - p.carry_angle_rad.to_degrees()).abs();
+            (f64::max(dp, d), f64::max(da, a))
+        })
+}
