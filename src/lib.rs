@@ -19,3 +19,5 @@ pub mod units;
 pub mod node;
 #[cfg(feature = "node")]
 pub mod record;
+#[cfg(feature = "node")]
+pub mod replay;

@@ -26,6 +26,9 @@ enum Cmd {
     Node(dragline::node::NodeArgs),
     /// Topics, types, message counts and time span of an MCAP bag (like `ros2 bag info`).
     BagInfo(cli::bag_info::BagInfoArgs),
+    /// Run a bag's commands through the engine again and check every recorded equilibrium
+    /// (or, with --publish, play the bag's outputs back onto DDS).
+    Replay(cli::replay::ReplayArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
         Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),
         Some(Cmd::Node(a)) => dragline::node::run::main(&a, ros),
         Some(Cmd::BagInfo(a)) => cli::exit(cli::bag_info::run(&a)),
+        Some(Cmd::Replay(a)) => cli::exit(cli::replay::run(&a)),
         None => dragline::node::run::main(&dragline::node::NodeArgs::default(), ros),
     }
 }

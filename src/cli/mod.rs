@@ -3,6 +3,7 @@
 pub mod bag_info;
 pub mod common;
 pub mod maneuver;
+pub mod replay;
 pub mod settle;
 pub mod units;
 
