@@ -1,0 +1,721 @@
+//! The node's own bag, read back with an independent reader: the real binary records while an
+//! Eclipse Cyclone DDS peer (tests/python/node_record_peer.py) drives the paper's manoeuvre and
+//! listens to every output; the bag is then decoded by the Python `mcap` and
+//! `mcap-ros2-support` packages from the schemas in the file alone
+//! (tests/python/node_record_check.py) and compared with what the peer sent and received.
+//!
+//! What "counts equal" means here: every topic is reliable. For each output, the messages the
+//! peer took form one unbroken run of the bag's messages of that topic (same values, same
+//! order, nothing missing in between); what the bag holds before that run was logged before the
+//! peer's first sample arrived (it had not joined yet, or it got only the latest latched one),
+//! and what it holds after was logged less than 0.3 s before the peer stopped taking. Commands
+//! and the service call: the bag holds exactly what the peer sent.
+//!
+//! Also: SIGKILL mid-run (the bag reads up to the last second), roll-over by duration, an
+//! unwritable bag directory (the node keeps publishing and says so once on `/rosout`), and
+//! `record:=false` (no file). Run inside `.ci/netns-run`.
+#![cfg(feature = "node")]
+
+#[path = "node_common.rs"]
+mod common;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+use common::*;
+use serde_json::Value;
+
+const SEGMENTS: [&str; 9] = [
+    "hoist_rope",
+    "drag_rope",
+    "dump_rope",
+    "left_drag_chain",
+    "right_drag_chain",
+    "left_upper_hoist_chain",
+    "right_upper_hoist_chain",
+    "left_lower_hoist_chain",
+    "right_lower_hoist_chain",
+];
+
+/// Every output topic of the node (default names) and its type.
+fn outputs() -> Vec<(String, &'static str)> {
+    let mut v: Vec<(String, &str)> = vec![
+        (
+            "/dragline/state".into(),
+            "dragline_msgs/msg/EquilibriumState",
+        ),
+        (
+            "/dragline/bucket_pose".into(),
+            "geometry_msgs/msg/PoseStamped",
+        ),
+        ("/dragline/carry_angle".into(), "std_msgs/msg/Float64"),
+        (
+            "/dragline/dragline_equilibrium/markers".into(),
+            "visualization_msgs/msg/MarkerArray",
+        ),
+        (
+            "/dragline/dragline_equilibrium/transient".into(),
+            "dragline_msgs/msg/EquilibriumState",
+        ),
+        ("/tf".into(), "tf2_msgs/msg/TFMessage"),
+        ("/diagnostics".into(), "diagnostic_msgs/msg/DiagnosticArray"),
+        ("/rosout".into(), "rcl_interfaces/msg/Log"),
+    ];
+    for s in SEGMENTS {
+        v.push((format!("/dragline/tension/{s}"), "std_msgs/msg/Float64"));
+    }
+    v
+}
+
+const HOIST_CMD: &str = "/dragline/hoist_length_cmd";
+const DRAG_CMD: &str = "/dragline/drag_length_cmd";
+const SETTLE_REQUEST: &str = "/dragline/dragline_equilibrium/settleRequest";
+const SETTLE_REPLY: &str = "/dragline/dragline_equilibrium/settleReply";
+
+fn unix_ns() -> u64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map(|d| d.as_nanos() as u64)
+        .unwrap_or(0)
+}
+
+fn mcap_python_available(test: &str) -> bool {
+    let ok = Command::new("python3")
+        .args(["-c", "import mcap, mcap_ros2.decoder"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !ok {
+        let msg = format!(
+            "{test}: python3 cannot import mcap / mcap_ros2 (pip install mcap mcap-ros2-support)"
+        );
+        assert!(!in_ci(), "{msg}");
+        eprintln!("SKIPPED {msg}");
+    }
+    ok
+}
+
+/// The `.mcap` files in `dir`, by name (= by roll-over index within a run).
+fn bag_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|e| e == "mcap"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort_by_key(|p| file_index(p));
+    v
+}
+
+/// `n` of `dragline_<YYYYMMDDTHHMMSSZ>_<n>.mcap`, checking the rest of the name.
+fn file_index(p: &Path) -> u32 {
+    let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+    let parts: Vec<&str> = name.trim_end_matches(".mcap").split('_').collect();
+    assert_eq!(parts.len(), 3, "bag file name {name}");
+    assert_eq!(parts[0], "dragline", "{name}");
+    let t = parts[1].as_bytes();
+    assert!(
+        t.len() == 16 && t[8] == b'T' && t[15] == b'Z',
+        "start time in {name}"
+    );
+    parts[2].parse().expect("file index")
+}
+
+/// node_record_check.py's JSON for `files`.
+fn read_bag(files: &[PathBuf], recover: bool) -> Value {
+    let script = format!(
+        "{}/tests/python/node_record_check.py",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut cmd = Command::new("python3");
+    cmd.arg(script);
+    if recover {
+        cmd.arg("--recover");
+    }
+    let out = cmd.args(files).output().expect("run python3");
+    assert!(
+        out.status.success(),
+        "node_record_check.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("checker JSON")
+}
+
+/// Every message of every file, per topic, in file then sequence order.
+fn by_topic(bag: &Value) -> BTreeMap<String, Vec<Value>> {
+    let mut out: BTreeMap<String, Vec<Value>> = BTreeMap::new();
+    for f in bag["files"].as_array().expect("files") {
+        let mut msgs: Vec<Value> = f["messages"].as_array().expect("messages").clone();
+        msgs.sort_by_key(|m| m["sequence"].as_u64());
+        for m in msgs {
+            out.entry(m["topic"].as_str().unwrap_or_default().to_owned())
+                .or_default()
+                .push(m);
+        }
+    }
+    out
+}
+
+/// The peer's `rx` (or `tx`) lines per topic: (unix time s, value).
+fn peer_lines(peer: &PyPeer, key: &str) -> BTreeMap<String, Vec<(f64, Value)>> {
+    let mut out: BTreeMap<String, Vec<(f64, Value)>> = BTreeMap::new();
+    for line in &peer.seen {
+        let Ok(v) = serde_json::from_str::<Value>(line) else {
+            continue;
+        };
+        if let Some(topic) = v.get(key).and_then(Value::as_str) {
+            out.entry(topic.to_owned())
+                .or_default()
+                .push((v["t"].as_f64().unwrap_or(f64::NAN), v["value"].clone()));
+        }
+    }
+    out
+}
+
+fn ns_of(t: f64) -> u64 {
+    (t * 1e9) as u64
+}
+
+/// The peer's samples of `topic` are one unbroken run of the bag's; returns its start index.
+fn assert_run(topic: &str, bag: &[Value], seen: &[(f64, Value)]) -> usize {
+    let first = &seen[0].1;
+    let start = bag
+        .iter()
+        .position(|m| &m["value"] == first)
+        .unwrap_or_else(|| panic!("{topic}: the peer's first sample is not in the bag"));
+    assert!(
+        bag.len() >= start + seen.len(),
+        "{topic}: the peer got {} samples, the bag has {} from the first of them",
+        seen.len(),
+        bag.len() - start
+    );
+    for (k, (_, v)) in seen.iter().enumerate() {
+        assert_eq!(
+            &bag[start + k]["value"],
+            v,
+            "{topic}: sample {k} of the peer differs from bag message {}",
+            start + k
+        );
+    }
+    start
+}
+
+/// The whole comparison of an output topic (see the module doc); `stop_ns` when the peer
+/// stopped taking.
+fn assert_output_matches(topic: &str, bag: &[Value], seen: &[(f64, Value)], stop_ns: u64) {
+    let start = assert_run(topic, bag, seen);
+    let first_rx_ns = ns_of(seen[0].0);
+    for m in &bag[..start] {
+        let log = m["log_time"].as_u64().unwrap_or(u64::MAX);
+        assert!(
+            log < first_rx_ns,
+            "{topic}: bag message logged at {log} ns, after the peer's first sample \
+             ({first_rx_ns} ns), is missing from what the peer got"
+        );
+    }
+    for m in &bag[start + seen.len()..] {
+        let log = m["log_time"].as_u64().unwrap_or(0);
+        assert!(
+            log + 300_000_000 >= stop_ns,
+            "{topic}: bag message logged at {log} ns, 0.3 s or more before the peer stopped \
+             taking ({stop_ns} ns), never reached the peer"
+        );
+    }
+}
+
+fn tmpdir() -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix("node_record")
+        .tempdir()
+        .expect("temporary directory")
+}
+
+fn start_node(domain: u16, extra: &[&str]) -> NodeProcess {
+    let mut args = vec!["node", "--ros-args"];
+    args.extend_from_slice(extra);
+    let node = NodeProcess::start(domain, &args);
+    assert!(
+        node.wait_stderr("at rest", Duration::from_secs(60)),
+        "the startup settle did not finish:\n{}",
+        node.stderr_text()
+    );
+    node
+}
+
+fn manoeuvre_args(drags_ft: &[f64], settle_ft: Option<f64>) -> Vec<String> {
+    let drags: Vec<String> = drags_ft.iter().map(|d| format!("{}", ft(*d))).collect();
+    let mut v = vec![
+        "manoeuvre".to_string(),
+        "60".to_string(),
+        "/dragline".to_string(),
+        format!("{}", ft(PAPER_HOIST_FT)),
+        drags.join(","),
+    ];
+    if let Some(s) = settle_ft {
+        v.push(format!("{}", ft(s)));
+    }
+    v
+}
+
+fn run_peer(domain: u16, args: &[String]) -> PyPeer {
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    PyPeer::start("node_record_peer.py", domain, &refs)
+}
+
+fn stop_with_sigterm(node: &mut NodeProcess) {
+    node.signal("TERM");
+    let status = node
+        .wait_exit(Duration::from_secs(10))
+        .expect("exit after SIGTERM");
+    assert!(
+        status.success(),
+        "exit status {status:?}:\n{}",
+        node.stderr_text()
+    );
+    assert!(
+        node.wait_stderr("bag finished", Duration::from_secs(1)) || !node.running(),
+        "{}",
+        node.stderr_text()
+    );
+}
+
+fn f64_of(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+fn stamp_ns(v: &Value) -> u64 {
+    v["sec"].as_u64().unwrap_or(0) * 1_000_000_000 + v["nanosec"].as_u64().unwrap_or(0)
+}
+
+#[test]
+fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 61;
+    let dir = tmpdir();
+    let bags = dir.path().join("bags");
+    let bag_param = format!("bag_directory:={}", bags.display());
+    let t_start = unix_ns();
+    let mut node = start_node(domain, &["-p", &bag_param]);
+    let mut peer = run_peer(domain, &manoeuvre_args(&PAPER_DRAG_FT, Some(14.1)));
+    let code = peer.finish(Duration::from_secs(300));
+    let seen = peer
+        .seen
+        .iter()
+        .filter(|l| !l.contains("\"rx\""))
+        .cloned()
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_eq!(code, Some(0), "peer failed:\n{seen}");
+    stop_with_sigterm(&mut node);
+    let t_end = unix_ns();
+    let stop_ns = ns_of(f64_of(&peer.values("done")[0]));
+
+    // One finished file, named by the start time.
+    let files = bag_files(&bags);
+    assert_eq!(files.len(), 1, "{files:?}");
+    assert_eq!(file_index(&files[0]), 0);
+    let bag = read_bag(&files, false);
+    let file = &bag["files"][0];
+    assert_eq!(file["summary"], true);
+    assert_eq!(file["profile"], "ros2");
+    assert_eq!(file["compression"], serde_json::json!(["zstd"]));
+    let messages = file["messages"].as_array().expect("messages");
+    assert_eq!(
+        file["statistics"]["message_count"].as_u64(),
+        Some(messages.len() as u64)
+    );
+
+    // Every topic, with its type's schema, and nothing else.
+    let mut expected: BTreeMap<String, &str> = outputs().into_iter().collect();
+    expected.insert(HOIST_CMD.into(), "std_msgs/msg/Float64");
+    expected.insert(DRAG_CMD.into(), "std_msgs/msg/Float64");
+    expected.insert(SETTLE_REQUEST.into(), "dragline_msgs/srv/Settle_Request");
+    expected.insert(SETTLE_REPLY.into(), "dragline_msgs/srv/Settle_Response");
+    let channels: BTreeMap<String, &str> = file["channels"]
+        .as_array()
+        .expect("channels")
+        .iter()
+        .map(|c| {
+            assert_eq!(c["message_encoding"], "cdr");
+            assert_eq!(c["schema_encoding"], "ros2msg");
+            assert_eq!(c["has_qos"], true);
+            (
+                c["topic"].as_str().unwrap_or_default().to_owned(),
+                c["schema_name"].as_str().unwrap_or_default(),
+            )
+        })
+        .collect();
+    assert_eq!(channels, expected);
+
+    // Metadata: the rig as loaded and the parameters.
+    let meta = file["metadata"].as_array().expect("metadata");
+    assert_eq!(meta.len(), 1, "{meta:?}");
+    let m = &meta[0]["metadata"];
+    assert_eq!(meta[0]["name"], "dragline");
+    assert_eq!(m["node_name"], "dragline_equilibrium");
+    assert_eq!(m["namespace"], "/dragline");
+    assert_eq!(m["version"], env!("CARGO_PKG_VERSION"));
+    let rig_yaml = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/config/reference-rig.yaml"
+    ))
+    .expect("reference rig");
+    assert_eq!(m["rig_yaml"].as_str(), Some(rig_yaml.as_str()));
+    let params = m["parameters"].as_str().unwrap_or_default();
+    assert!(params.starts_with("/dragline/dragline_equilibrium:\n  ros__parameters:\n"));
+    assert!(
+        params.contains(&format!("    bag_directory: \"{}\"\n", bags.display())),
+        "{params}"
+    );
+    assert!(params.contains("    record: true\n"), "{params}");
+    assert!(params.contains("    reel_speed: 0.1524\n"), "{params}");
+
+    let topics = by_topic(&bag);
+    // Log times inside the run; publish time = the stamp where the message has one.
+    for (topic, msgs) in &topics {
+        let mut last = 0;
+        for (k, msg) in msgs.iter().enumerate() {
+            assert_eq!(msg["sequence"].as_u64(), Some(k as u64), "{topic}");
+            let log = msg["log_time"].as_u64().unwrap_or(0);
+            assert!((t_start..=t_end).contains(&log), "{topic}: log time {log}");
+            assert!(log >= last, "{topic}: log times go back");
+            last = log;
+            let publish = msg["publish_time"].as_u64().unwrap_or(0);
+            let v = &msg["value"];
+            let stamp = if v.get("header").is_some() {
+                Some(stamp_ns(&v["header"]["stamp"]))
+            } else if topic == "/rosout" {
+                Some(stamp_ns(&v["stamp"]))
+            } else if topic == "/tf" {
+                Some(stamp_ns(&v["transforms"][0]["header"]["stamp"]))
+            } else if topic.ends_with("/markers") {
+                Some(stamp_ns(&v["markers"][0]["header"]["stamp"]))
+            } else if topic == SETTLE_REPLY {
+                Some(stamp_ns(&v["state"]["header"]["stamp"]))
+            } else {
+                None
+            };
+            match stamp {
+                Some(s) => assert_eq!(publish, s, "{topic}: publish time is the stamp"),
+                None if topic.ends_with("_cmd") => {
+                    // The sender's source timestamp: before the node took it, within 0.5 s.
+                    assert!(publish <= log && log - publish < 500_000_000, "{topic}")
+                }
+                None => assert_eq!(publish, log, "{topic}: no stamp: the send time"),
+            }
+        }
+    }
+
+    // Commands and the service call: exactly what the peer sent.
+    let tx = peer_lines(&peer, "tx");
+    for topic in [HOIST_CMD, DRAG_CMD, SETTLE_REQUEST] {
+        let sent: Vec<&Value> = tx[topic].iter().map(|(_, v)| v).collect();
+        let recorded: Vec<&Value> = topics[topic].iter().map(|m| &m["value"]).collect();
+        assert_eq!(recorded, sent, "{topic}");
+    }
+    assert_eq!(tx[DRAG_CMD].len(), PAPER_DRAG_FT.len());
+    assert_eq!(topics[SETTLE_REPLY].len(), 1);
+    assert_eq!(topics[SETTLE_REPLY][0]["value"], peer.values("reply")[0]);
+
+    // Every output: what the peer received is an unbroken run of the bag.
+    let rx = peer_lines(&peer, "rx");
+    for (topic, _) in outputs() {
+        let got = rx
+            .get(&topic)
+            .unwrap_or_else(|| panic!("the peer got nothing on {topic}"));
+        assert_output_matches(&topic, &topics[&topic], got, stop_ns);
+    }
+
+    // The converged states of the manoeuvre: carry angle, pose and tensions in the bag equal
+    // what the peer received, on `state` and on the single-value topics published with it.
+    let steps = peer.values("step");
+    assert_eq!(steps.len(), PAPER_DRAG_FT.len());
+    for step in &steps {
+        let state = &step["state"];
+        let recorded = topics["/dragline/state"]
+            .iter()
+            .find(|m| m["value"] == *state)
+            .unwrap_or_else(|| panic!("converged state for drag {} not in the bag", step["drag"]));
+        assert_eq!(recorded["value"]["report"]["converged"], true);
+        let at = recorded["log_time"].as_u64().unwrap_or(0);
+        // The last of each topic published just before this state (the node publishes the
+        // single-value topics first, `state` last).
+        let latest = |topic: &str| -> Value {
+            topics[topic]
+                .iter()
+                .rev()
+                .find(|m| m["log_time"].as_u64().unwrap_or(u64::MAX) <= at)
+                .map(|m| m["value"].clone())
+                .unwrap_or(Value::Null)
+        };
+        assert_eq!(
+            latest("/dragline/carry_angle")["data"],
+            state["carry_angle"]
+        );
+        assert_eq!(f64_of(&step["carry_angle"]), f64_of(&state["carry_angle"]));
+        assert_eq!(
+            latest("/dragline/bucket_pose")["pose"],
+            state["bucket_pose"]
+        );
+        for seg in state["segments"].as_array().expect("segments") {
+            let name = seg["name"].as_str().unwrap_or_default();
+            assert_eq!(
+                latest(&format!("/dragline/tension/{name}"))["data"],
+                seg["tension_max"],
+                "{name}"
+            );
+        }
+    }
+    // The paper's carry angles, as the node computes them (tests/node_cyclone.rs).
+    let carry_deg: Vec<f64> = steps
+        .iter()
+        .map(|s| f64_of(&s["carry_angle"]).to_degrees())
+        .collect();
+    for (got, want) in carry_deg.iter().zip([-66.3, -50.3, -33.5, -20.1, -9.2]) {
+        assert!((got - want).abs() < 0.15, "carry angles {carry_deg:?}");
+    }
+}
+
+#[test]
+fn sigkill_leaves_a_bag_readable_up_to_the_last_second() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 62;
+    let dir = tmpdir();
+    let bag_param = format!("bag_directory:={}", dir.path().display());
+    let mut node = start_node(domain, &["-p", &bag_param]);
+    let mut peer = run_peer(domain, &manoeuvre_args(&[14.6, 14.1, 13.6, 13.1], None));
+    assert!(
+        peer.wait_for(Duration::from_secs(120), |v| v
+            .get("step")
+            .is_some_and(|s| (f64_of(&s["drag"]) - ft(14.1)).abs() < 1e-9))
+            .is_some(),
+        "second step not reached"
+    );
+    // Into the next settle: the transient stream is flowing.
+    std::thread::sleep(Duration::from_millis(1500));
+    let kill_ns = unix_ns();
+    node.signal("KILL");
+    let status = node.wait_exit(Duration::from_secs(5)).expect("killed");
+    assert!(!status.success());
+    std::thread::sleep(Duration::from_millis(300));
+    let _ = peer.child.kill();
+    let _ = peer.finish(Duration::from_secs(2));
+
+    let files = bag_files(dir.path());
+    assert_eq!(files.len(), 1, "{files:?}");
+    // No summary: a reader that needs it refuses; the recovering one reads up to the cut.
+    let plain = Command::new("python3")
+        .arg(format!(
+            "{}/tests/python/node_record_check.py",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .arg(&files[0])
+        .output()
+        .expect("run python3");
+    assert!(!plain.status.success(), "a killed bag has no summary");
+    let bag = read_bag(&files, true);
+    let topics = by_topic(&bag);
+    let last_log = topics
+        .values()
+        .flatten()
+        .filter_map(|m| m["log_time"].as_u64())
+        .max()
+        .unwrap_or(0);
+    assert!(
+        last_log + 1_100_000_000 >= kill_ns,
+        "the bag ends {} ms before the kill",
+        (kill_ns - last_log) / 1_000_000
+    );
+    assert_eq!(bag["files"][0]["metadata"][0]["name"], "dragline");
+    // Everything the peer received more than 1.1 s before the kill is in the bag, in order.
+    let rx = peer_lines(&peer, "rx");
+    let mut compared = 0;
+    for (topic, seen) in &rx {
+        let early: Vec<(f64, Value)> = seen
+            .iter()
+            .filter(|(t, _)| ns_of(*t) + 1_100_000_000 < kill_ns)
+            .cloned()
+            .collect();
+        if early.is_empty() {
+            continue;
+        }
+        let bag_msgs = topics
+            .get(topic)
+            .unwrap_or_else(|| panic!("{topic} missing from the recovered bag"));
+        assert_run(topic, bag_msgs, &early);
+        compared += early.len();
+    }
+    let tx = peer_lines(&peer, "tx");
+    for (topic, sent) in &tx {
+        let early: Vec<&Value> = sent
+            .iter()
+            .filter(|(t, _)| ns_of(*t) + 1_100_000_000 < kill_ns)
+            .map(|(_, v)| v)
+            .collect();
+        let recorded: Vec<&Value> = topics[topic].iter().map(|m| &m["value"]).collect();
+        assert_eq!(&recorded[..early.len()], &early[..], "{topic}");
+    }
+    assert!(compared > 50, "only {compared} samples compared");
+    eprintln!(
+        "kill -9: the recovered bag ends {} ms before the kill; {compared} samples the peer got \
+         over 1.1 s before it all in the bag ({})",
+        (kill_ns - last_log) / 1_000_000,
+        bag["files"][0]["stopped_by"]
+    );
+}
+
+#[test]
+fn files_roll_over_by_duration_without_losing_a_message() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 63;
+    let dir = tmpdir();
+    let bag_param = format!("bag_directory:={}", dir.path().display());
+    let mut node = start_node(domain, &["-p", &bag_param, "-p", "max_bag_duration:=1.5"]);
+    let mut peer = run_peer(domain, &manoeuvre_args(&[15.1, 14.6], None));
+    let code = peer.finish(Duration::from_secs(120));
+    assert_eq!(code, Some(0), "peer failed");
+    stop_with_sigterm(&mut node);
+    let stop_ns = ns_of(f64_of(&peer.values("done")[0]));
+
+    let files = bag_files(dir.path());
+    assert!(files.len() >= 4, "{files:?}");
+    let indices: Vec<u32> = files.iter().map(|f| file_index(f)).collect();
+    assert_eq!(indices, (0..files.len() as u32).collect::<Vec<_>>());
+    let stems: BTreeSet<String> = files
+        .iter()
+        .map(|f| {
+            let n = f.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            n[..n.rfind('_').unwrap_or(0)].to_owned()
+        })
+        .collect();
+    assert_eq!(stems.len(), 1, "one run, one stem: {stems:?}");
+    // Every file finished with its summary, its metadata, and spans less than 1.5 s.
+    let bag = read_bag(&files, false);
+    let mut previous_end = 0;
+    for f in bag["files"].as_array().expect("files") {
+        assert_eq!(f["summary"], true);
+        assert_eq!(f["metadata"][0]["name"], "dragline");
+        let s = &f["statistics"];
+        let (a, b) = (
+            s["message_start_time"].as_u64().unwrap_or(0),
+            s["message_end_time"].as_u64().unwrap_or(0),
+        );
+        assert!(
+            b - a < 1_500_000_000,
+            "{} spans {} ms",
+            f["path"],
+            (b - a) / 1_000_000
+        );
+        // Log times are taken on the node's threads just before queueing, so neighbours can
+        // swap by microseconds; files must not overlap by more than that.
+        assert!(a + 5_000_000 >= previous_end, "files overlap in log time");
+        previous_end = b;
+        assert_eq!(
+            s["message_count"].as_u64(),
+            f["messages"].as_array().map(|m| m.len() as u64)
+        );
+    }
+    // Sequences continue across files with no gap, and the peer's samples are all there.
+    let topics = by_topic(&bag);
+    for (topic, msgs) in &topics {
+        let seqs: Vec<u64> = msgs.iter().filter_map(|m| m["sequence"].as_u64()).collect();
+        assert_eq!(seqs, (0..msgs.len() as u64).collect::<Vec<_>>(), "{topic}");
+    }
+    let rx = peer_lines(&peer, "rx");
+    for (topic, _) in outputs() {
+        assert_output_matches(&topic, &topics[&topic], &rx[&topic], stop_ns);
+    }
+    let tx = peer_lines(&peer, "tx");
+    for (topic, sent) in &tx {
+        let sent: Vec<&Value> = sent.iter().map(|(_, v)| v).collect();
+        let recorded: Vec<&Value> = topics[topic].iter().map(|m| &m["value"]).collect();
+        assert_eq!(recorded, sent, "{topic}");
+    }
+}
+
+#[test]
+fn unwritable_bag_directory_is_reported_once_and_the_node_keeps_publishing() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 64;
+    let dir = tmpdir();
+    // A regular file where a directory should be: no one, not even root, can create under it.
+    let blocker = dir.path().join("not_a_directory");
+    std::fs::write(&blocker, b"x").expect("write");
+    let bags = blocker.join("bags");
+    let bag_param = format!("bag_directory:={}", bags.display());
+    let mut node = start_node(domain, &["-p", &bag_param]);
+    // Long enough for the recorder's retries (every 5 s) to fail again.
+    let mut peer = run_peer(domain, &manoeuvre_args(&[15.1, 14.6, 15.1], None));
+    let code = peer.finish(Duration::from_secs(120));
+    assert_eq!(code, Some(0), "the node stopped answering");
+    assert_eq!(peer.values("step").len(), 3);
+    let rx = peer_lines(&peer, "rx");
+    let not_recording: Vec<&Value> = rx["/rosout"]
+        .iter()
+        .map(|(_, v)| v)
+        .filter(|v| {
+            v["msg"]
+                .as_str()
+                .is_some_and(|m| m.contains("NOT recording"))
+        })
+        .collect();
+    assert_eq!(not_recording.len(), 1, "{not_recording:?}");
+    let line = &not_recording[0];
+    assert_eq!(line["level"], 40, "ERROR");
+    let text = line["msg"].as_str().unwrap_or_default();
+    assert!(text.contains(&bags.display().to_string()), "{text}");
+    assert!(text.contains("keeps computing and publishing"), "{text}");
+    assert!(text.contains("bag_directory"), "recovery hint: {text}");
+    // /diagnostics: the recorder entry is an ERROR counting the lost messages.
+    let (_, last) = rx["/diagnostics"].last().expect("diagnostics");
+    let rec = last["status"]
+        .as_array()
+        .and_then(|s| {
+            s.iter()
+                .find(|st| st["name"] == "dragline_equilibrium: recorder")
+        })
+        .expect("recorder status");
+    assert_eq!(rec["level"], 2);
+    let lost: u64 = rec["values"]
+        .as_array()
+        .and_then(|v| v.iter().find(|kv| kv["key"] == "dropped_write_failure"))
+        .and_then(|kv| kv["value"].as_str())
+        .and_then(|v| v.parse().ok())
+        .expect("dropped_write_failure");
+    assert!(lost > 100, "{lost} messages counted as lost");
+    stop_with_sigterm(&mut node);
+    assert!(!bags.exists());
+}
+
+#[test]
+fn record_false_writes_no_file() {
+    if !preflight("node_record", true) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 65;
+    let dir = tmpdir();
+    let bags = dir.path().join("bags");
+    let bag_param = format!("bag_directory:={}", bags.display());
+    let mut node = start_node(domain, &["-p", &bag_param, "-p", "record:=false"]);
+    std::thread::sleep(Duration::from_millis(1500));
+    stop_with_sigterm(&mut node);
+    assert!(!bags.exists(), "{:?}", bag_files(&bags));
+    assert_eq!(node.count_stderr("recording to"), 0);
+    assert_eq!(node.count_stderr("bag finished"), 0);
+}
