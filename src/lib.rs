@@ -17,6 +17,8 @@ pub mod units;
 
 #[cfg(feature = "node")]
 pub mod node;
+#[cfg(feature = "cli")]
+pub mod plot;
 #[cfg(feature = "node")]
 pub mod record;
 #[cfg(feature = "node")]

@@ -19,6 +19,10 @@ enum Cmd {
     Settle(cli::settle::SettleArgs),
     /// Run a manoeuvre and write its time history (CSV).
     Maneuver(cli::maneuver::ManeuverArgs),
+    /// Static pose chart over hoist and drag lengths: CSV, JSON and pictures (SVG, PNG).
+    Chart(cli::chart::ChartArgs),
+    /// Draw the time histories `dragline maneuver --csv` writes (bucket x, z, carry angle).
+    PlotManeuver(cli::plot_maneuver::PlotManeuverArgs),
     /// Run the ROS 2 node (what `dragline` with no subcommand does).
     ///
     /// ROS arguments go after `--ros-args`: `-r __ns:=/NS`, `-r __node:=NAME`, `-r from:=to`,
@@ -44,6 +48,8 @@ fn main() -> ExitCode {
     match args.command {
         Some(Cmd::Settle(a)) => cli::exit(cli::settle::run(&a)),
         Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),
+        Some(Cmd::Chart(a)) => cli::exit(cli::chart::run(&a)),
+        Some(Cmd::PlotManeuver(a)) => cli::exit(cli::plot_maneuver::run(&a)),
         Some(Cmd::Node(a)) => dragline::node::run::main(&a, ros),
         Some(Cmd::BagInfo(a)) => cli::exit(cli::bag_info::run(&a)),
         Some(Cmd::Replay(a)) => cli::exit(cli::replay::run(&a)),

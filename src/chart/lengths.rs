@@ -5,6 +5,15 @@ use serde::Serialize;
 /// Most points one list or range may hold (a guard against a step typed in the wrong unit).
 pub const MAX_POINTS: usize = 100_000;
 
+/// Lengths are taken to the nanometre (`NANOMETRE_GRID`), so that `11ft` and `3.3528` are the
+/// same point and print as such.
+pub const NANOMETRE_GRID: f64 = 1e9;
+
+/// `v` rounded to the nanometre (m).
+pub fn to_nanometre(v: f64) -> f64 {
+    (v * NANOMETRE_GRID).round() / NANOMETRE_GRID
+}
+
 /// A set of lengths (m).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
@@ -56,7 +65,10 @@ impl Lengths {
                         count: lengths_m.len() as f64,
                     });
                 }
-                lengths_m.iter().map(|&v| finite("a length", v)).collect()
+                lengths_m
+                    .iter()
+                    .map(|&v| finite("a length", v).map(to_nanometre))
+                    .collect()
             }
             Lengths::Range {
                 start_m,
@@ -82,15 +94,7 @@ fn range(start: f64, end: f64, step: f64) -> Result<Vec<f64>, LengthsError> {
     let n = steps as usize;
     let dir = span.signum();
     Ok((0..=n)
-        .map(|k| {
-            let v = start + dir * step * k as f64;
-            // The end itself where the grid reaches it, not a round-off away from it.
-            if k == n && (v - end).abs() <= 1e-9 * step {
-                end
-            } else {
-                v
-            }
-        })
+        .map(|k| to_nanometre(start + dir * step * k as f64))
         .collect())
 }
 
@@ -112,11 +116,13 @@ mod tests {
         let v = r(3.4, 4.6, 0.05).unwrap_or_default();
         assert_eq!(v.len(), 25);
         assert_eq!(v[24], 4.6);
+        assert_eq!(v[7], 3.75);
         assert!((v[1] - 3.45).abs() < 1e-12);
         let ft = 0.3048;
         let v = r(11.0 * ft, 15.0 * ft, 0.25 * ft).unwrap_or_default();
         assert_eq!(v.len(), 17);
-        assert_eq!(v[16], 15.0 * ft);
+        assert_eq!(v[0], 3.3528);
+        assert_eq!(v[16], 4.572);
     }
 
     #[test]

@@ -1,8 +1,10 @@
 //! The command line: thin adapters around the library.
 
 pub mod bag_info;
+pub mod chart;
 pub mod common;
 pub mod maneuver;
+pub mod plot_maneuver;
 pub mod replay;
 pub mod settle;
 pub mod units;

@@ -2,3 +2,59 @@
 //! The parsing itself lives in the library (`dragline::units`), shared with the measured-pose reader.
 
 pub use dragline::units::{parse_angle, parse_length, FT};
+
+use dragline::chart::Lengths;
+
+/// Parse a set of lengths: a list `8.0,8.7,9.3` or a range `start:end:step`, every length in
+/// metres or with a unit (`11ft:15ft:0.25ft`). The range is expanded by `Lengths::expand`.
+pub fn parse_lengths(s: &str) -> Result<Lengths, String> {
+    let t = s.trim();
+    if t.is_empty() {
+        return Err("empty: give a list `8.0,8.7,9.3` or a range `start:end:step`".into());
+    }
+    if t.contains(':') {
+        let parts: Vec<&str> = t.split(':').collect();
+        let [start, end, step] = parts.as_slice() else {
+            return Err(format!(
+                "`{s}` is not a range: write `start:end:step` (three lengths, e.g. `11ft:15ft:0.25ft`)"
+            ));
+        };
+        return Ok(Lengths::Range {
+            start_m: parse_length(start)?,
+            end_m: parse_length(end)?,
+            step_m: parse_length(step)?,
+        });
+    }
+    let lengths_m = t
+        .split(',')
+        .map(|p| {
+            if p.trim().is_empty() {
+                Err(format!("`{s}` has an empty entry: write `8.0,8.7,9.3`"))
+            } else {
+                parse_length(p)
+            }
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Lengths::List { lengths_m })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_and_ranges() {
+        assert_eq!(
+            parse_lengths("8.0, 8.7,9.3"),
+            Ok(Lengths::List {
+                lengths_m: vec![8.0, 8.7, 9.3]
+            })
+        );
+        let r = parse_lengths("11ft:15ft:0.25ft");
+        assert!(matches!(r, Ok(Lengths::Range { step_m, .. }) if (step_m - 0.0762).abs() < 1e-12));
+        assert!(parse_lengths("").is_err());
+        assert!(parse_lengths("1:2").is_err());
+        assert!(parse_lengths("1,,2").is_err());
+        assert!(parse_lengths("1:2:0.1x").is_err());
+    }
+}

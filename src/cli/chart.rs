@@ -1,0 +1,418 @@
+//! `dragline chart`: the static pose chart over lists or ranges of hoist and drag lengths,
+//! written as CSV, JSON and pictures (SVG and PNG).
+//!
+//! CSV columns (SI, one row per point, cycle by cycle in sweep order): `hoist_m`, `drag_m`,
+//! `azimuth_rad`, `status` (`converged`, `unreachable`, `not_converged`), `bucket_cg_x_m`,
+//! `bucket_cg_y_m`, `bucket_cg_z_m`, `bucket_ref_x_m`, `bucket_ref_y_m`, `bucket_ref_z_m`,
+//! `carry_angle_deg`, `pitch_deg`, `roll_deg`, `yaw_deg`, then for every segment `<name>_`
+//! `tension_start_n`, `tension_end_n`, `tension_max_n`, `slack` (0/1), `sagging` (0/1), then
+//! `force_residual` (of the rig weight) and `message` (why a point is marked).
+
+use super::common::{PayloadArgs, RigArgs};
+use super::settle::Method as CliMethod;
+use super::units::{parse_angle, parse_lengths, FT};
+use super::Failure;
+use clap::Args;
+use dragline::chart::{run as run_chart, Chart, ChartPoint, ChartSpec, Lengths, Method, Status};
+use dragline::measured::columns;
+use dragline::plot::chart::{CarryFigure, PoseFigure, TensionFigure};
+use dragline::plot::save;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+#[derive(Debug, Args)]
+pub struct ChartArgs {
+    /// Hoist lengths from the drum: a list `8.0,8.7,9.3` or a range `start:end:step` (m, or
+    /// `ft` on every length: `31ft,28.8ft,26.9ft`). One cycle each.
+    #[arg(long, value_name = "LIST", value_parser = parse_lengths, allow_hyphen_values = true)]
+    pub hoist: Lengths,
+    /// Drag lengths from the drum, swept in this order in every cycle: a list or a range
+    /// (`11ft:15ft:0.25ft`; the range includes its end when the span is a whole number of steps).
+    #[arg(long, value_name = "RANGE", value_parser = parse_lengths, allow_hyphen_values = true)]
+    pub drag: Lengths,
+    /// Boom azimuth (rad, or `deg` suffix).
+    #[arg(long, default_value = "0", value_parser = parse_angle, allow_hyphen_values = true)]
+    pub azimuth: f64,
+    #[command(flatten)]
+    pub rig: RigArgs,
+    #[command(flatten)]
+    pub payload: PayloadArgs,
+    /// Directory for chart.csv, chart.json and the pictures (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Threads for the hoist lengths (default: every core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// `static`: the static solve at every point, checked by the settle loop's rest check;
+    /// `dynamic`: the paper's damped RK4 settle at every point (seconds each).
+    #[arg(long, value_enum, default_value_t = CliMethod::Static)]
+    pub method: CliMethod,
+}
+
+/// The JSON document (`chart.json`).
+#[derive(Serialize)]
+struct ChartOutput<'a> {
+    schema: &'static str,
+    rig: String,
+    rig_name: &'a str,
+    preset: &'a str,
+    hoist_m: &'a [f64],
+    drag_m: &'a [f64],
+    counts: Counts,
+    #[serde(flatten)]
+    chart: &'a Chart,
+}
+
+/// How many points ended which way.
+#[derive(Debug, Default, Clone, Copy, Serialize)]
+struct Counts {
+    points: usize,
+    converged: usize,
+    unreachable: usize,
+    not_converged: usize,
+}
+
+fn counts<'a>(points: impl Iterator<Item = &'a ChartPoint>) -> Counts {
+    let mut c = Counts::default();
+    for p in points {
+        c.points += 1;
+        match p.status {
+            Status::Converged => c.converged += 1,
+            Status::Unreachable => c.unreachable += 1,
+            Status::NotConverged => c.not_converged += 1,
+        }
+    }
+    c
+}
+
+fn expand(name: &str, l: &Lengths) -> Result<Vec<f64>, Failure> {
+    l.expand()
+        .map_err(|e| Failure::input(format!("--{name}: {e}")))
+}
+
+/// The lengths as given back in metres: a range as its ends and step, a list in full.
+fn describe(l: &Lengths, v: &[f64]) -> String {
+    match l {
+        Lengths::Range { step_m, .. } if v.len() > 1 => format!(
+            "{} to {} m by {} m ({} points)",
+            v[0],
+            v[v.len() - 1],
+            step_m,
+            v.len()
+        ),
+        _ => format!(
+            "{} m",
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// The CSV text of a chart.
+pub fn csv(chart: &Chart) -> String {
+    let mut head = vec![
+        columns::HOIST.to_string(),
+        columns::DRAG.to_string(),
+        columns::AZIMUTH.to_string(),
+        "status".into(),
+        columns::CG_X.into(),
+        columns::CG_Y.into(),
+        columns::CG_Z.into(),
+        "bucket_ref_x_m".into(),
+        "bucket_ref_y_m".into(),
+        "bucket_ref_z_m".into(),
+        columns::CARRY.into(),
+        "pitch_deg".into(),
+        "roll_deg".into(),
+        "yaw_deg".into(),
+    ];
+    for s in &chart.segment_names {
+        for q in [
+            "tension_start_n",
+            "tension_end_n",
+            "tension_max_n",
+            "slack",
+            "sagging",
+        ] {
+            head.push(format!("{s}_{q}"));
+        }
+    }
+    head.push("force_residual".into());
+    head.push("message".into());
+    let mut out = head.join(",");
+    out.push('\n');
+    for p in chart.points() {
+        let mut row: Vec<String> = vec![
+            p.hoist_m.to_string(),
+            p.drag_m.to_string(),
+            p.azimuth_rad.to_string(),
+            p.status.as_str().into(),
+        ];
+        row.extend(p.bucket_cg_m.iter().map(|v| v.to_string()));
+        row.extend(p.bucket_reference_m.iter().map(|v| v.to_string()));
+        for v in [p.carry_angle_deg, p.pitch_deg, p.roll_deg, p.yaw_deg] {
+            row.push(v.to_string());
+        }
+        for s in &p.segments {
+            row.push(s.tension_start_n.to_string());
+            row.push(s.tension_end_n.to_string());
+            row.push(s.tension_max_n.to_string());
+            row.push(u8::from(s.slack).to_string());
+            row.push(u8::from(s.sagging).to_string());
+        }
+        row.push(p.force_residual.to_string());
+        row.push(quote(p.message.as_deref().unwrap_or("")));
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// A CSV cell, quoted (RFC 4180) when it needs to be.
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Progress on stderr: a bar on a terminal, a plain line every tenth otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    total: usize,
+    done: AtomicUsize,
+    start: Instant,
+}
+
+impl Progress {
+    fn new(total: usize) -> Progress {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total as u64);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "chart {bar:40} {pos}/{len} points  {elapsed_precise}  {msg}",
+            ) {
+                b.set_style(style);
+            }
+            b
+        });
+        Progress {
+            bar,
+            total,
+            done: AtomicUsize::new(0),
+            start: Instant::now(),
+        }
+    }
+
+    fn point(&self, p: &ChartPoint) {
+        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        match &self.bar {
+            Some(b) => {
+                b.set_message(format!("hoist {:.4} m, drag {:.4} m", p.hoist_m, p.drag_m));
+                b.inc(1);
+            }
+            None => {
+                let tenth = |k: usize| k * 10 / self.total.max(1);
+                if n == self.total || tenth(n) != tenth(n - 1) {
+                    eprintln!(
+                        "chart: {n}/{} points, {:.2} s",
+                        self.total,
+                        self.start.elapsed().as_secs_f64()
+                    );
+                }
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish();
+        }
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Failure> {
+    std::fs::write(path, text)
+        .map_err(|e| Failure::other(format!("writing {}: {e}", path.display())))
+}
+
+fn threads(a: &ChartArgs) -> Result<usize, Failure> {
+    match a.threads {
+        Some(0) => Err(Failure::input(
+            "--threads 0: give at least one thread (or leave it out for every core)",
+        )),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+pub fn run(a: &ChartArgs) -> Result<(), Failure> {
+    let (rig, preset) = a.rig.load()?;
+    let hoist = expand("hoist", &a.hoist)?;
+    let drag = expand("drag", &a.drag)?;
+    let n_threads = threads(a)?;
+    let spec = ChartSpec {
+        hoist_m: hoist.clone(),
+        drag_m: drag.clone(),
+        azimuth_rad: a.azimuth,
+        payload: a.payload.payload(&rig)?,
+        method: match a.method {
+            CliMethod::Static => Method::Static,
+            CliMethod::Dynamic => Method::Dynamic,
+        },
+        rest_hold_s: a.rig.rest_hold,
+    };
+    std::fs::create_dir_all(&a.out).map_err(|e| {
+        Failure::input(format!(
+            "--out {}: cannot create the directory: {e}",
+            a.out.display()
+        ))
+    })?;
+    println!(
+        "dragline chart [{}, preset {}, method {}, {n_threads} thread(s)]",
+        a.rig.source(),
+        preset.name,
+        spec.method.as_str()
+    );
+    println!("hoist: {}", describe(&a.hoist, &hoist));
+    println!("drag:  {}", describe(&a.drag, &drag));
+    println!("azimuth: {} rad", a.azimuth);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(n_threads)
+        .build()
+        .map_err(|e| Failure::other(format!("cannot start {n_threads} threads: {e}")))?;
+    let progress = Progress::new(hoist.len() * drag.len());
+    let t0 = Instant::now();
+    let chart = pool
+        .install(|| run_chart(&rig, &preset, &spec, &|p| progress.point(p)))
+        .map_err(|e| Failure::input(format!("bad command: {e}")))?;
+    let wall = t0.elapsed().as_secs_f64();
+    progress.finish();
+    let total = counts(chart.points());
+    let csv_path = a.out.join("chart.csv");
+    write(&csv_path, &csv(&chart))?;
+    let doc = ChartOutput {
+        schema: "dragline-chart/1",
+        rig: a.rig.source(),
+        rig_name: &rig.name,
+        preset: &preset.name,
+        hoist_m: &hoist,
+        drag_m: &drag,
+        counts: total,
+        chart: &chart,
+    };
+    let json = serde_json::to_string_pretty(&doc).map_err(|e| Failure::other(e.to_string()))?;
+    let json_path = a.out.join("chart.json");
+    write(&json_path, &json)?;
+    let mut files = vec![csv_path, json_path];
+    files.extend(pictures(&chart, &a.out)?);
+    print_summary(&chart, wall);
+    println!("written:");
+    for f in &files {
+        println!("  {}", f.display());
+    }
+    if total.not_converged > 0 {
+        return Err(Failure::not_converged(format!(
+            "{} of {} points did not converge (marked `not_converged` in the outputs, which are written)",
+            total.not_converged, total.points
+        )));
+    }
+    Ok(())
+}
+
+/// Draw the three pictures, SVG and PNG each.
+fn pictures(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let fail = |e: dragline::plot::PlotError| Failure::other(format!("drawing: {e}"));
+    let mut files = save(
+        &PoseFigure {
+            chart,
+            measured: &[],
+            title: "Static pose chart: bucket CG in the vertical boom plane".into(),
+        },
+        &out.join("chart-pose"),
+    )
+    .map_err(fail)?;
+    files.extend(
+        save(
+            &CarryFigure {
+                chart,
+                measured: &[],
+                title: "Bucket carry angle against drag rope length".into(),
+            },
+            &out.join("chart-carry-angle"),
+        )
+        .map_err(fail)?,
+    );
+    files.extend(
+        save(
+            &TensionFigure {
+                chart,
+                title: "Largest element tension in every segment against drag rope length".into(),
+            },
+            &out.join("chart-tensions"),
+        )
+        .map_err(fail)?,
+    );
+    Ok(files)
+}
+
+fn print_summary(chart: &Chart, wall_s: f64) {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:>10} {:>7} {:>9} {:>11} {:>13} {:>19} {:>19}",
+        "hoist (m)",
+        "(ft)",
+        "points",
+        "unreachable",
+        "not converged",
+        "carry (deg)",
+        "bucket CG x (m)"
+    );
+    for c in &chart.cycles {
+        let n = counts(c.points.iter());
+        let ok: Vec<&ChartPoint> = c
+            .points
+            .iter()
+            .filter(|p| p.status == Status::Converged)
+            .collect();
+        let range = |f: &dyn Fn(&ChartPoint) -> f64| {
+            dragline::plot::extent(ok.iter().map(|p| f(p)))
+                .map_or("-".to_string(), |(lo, hi)| format!("{lo:.2} to {hi:.2}"))
+        };
+        let _ = writeln!(
+            s,
+            "{:>10.5} {:>7.2} {:>9} {:>11} {:>13} {:>19} {:>19}",
+            c.hoist_m,
+            c.hoist_m / FT,
+            n.points,
+            n.unreachable,
+            n.not_converged,
+            range(&|p| p.carry_angle_deg),
+            range(&|p| p.bucket_cg_m[0])
+        );
+    }
+    for p in chart.points().filter(|p| p.status != Status::Converged) {
+        let _ = writeln!(
+            s,
+            "  {} at hoist {} m, drag {} m: {}",
+            p.status.as_str(),
+            p.hoist_m,
+            p.drag_m,
+            p.message.as_deref().unwrap_or("")
+        );
+    }
+    let n = counts(chart.points());
+    let _ = write!(
+        s,
+        "{} points in {wall_s:.3} s wall ({} converged, {} unreachable, {} not converged)",
+        n.points, n.converged, n.unreachable, n.not_converged
+    );
+    println!("{s}");
+}
