@@ -33,6 +33,8 @@ enum Cmd {
     /// Run a bag's commands through the engine again and check every recorded equilibrium
     /// (or, with --publish, play the bag's outputs back onto DDS).
     Replay(cli::replay::ReplayArgs),
+    /// Fit named rig parameters to measured poses and write the calibrated rig file.
+    Calibrate(cli::calibrate::CalibrateArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +55,7 @@ fn main() -> ExitCode {
         Some(Cmd::Node(a)) => dragline::node::run::main(&a, ros),
         Some(Cmd::BagInfo(a)) => cli::exit(cli::bag_info::run(&a)),
         Some(Cmd::Replay(a)) => cli::exit(cli::replay::run(&a)),
+        Some(Cmd::Calibrate(a)) => cli::exit(cli::calibrate::run(&a)),
         None => dragline::node::run::main(&dragline::node::NodeArgs::default(), ros),
     }
 }

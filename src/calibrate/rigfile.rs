@@ -36,26 +36,39 @@ fn find(lines: &[String], path: &[String]) -> Option<usize> {
 }
 
 /// Replace the value on `line` (a scalar, or component `comp` of a `[x, y, z]` flow sequence)
-/// by `v`, and its comment by `note`.
-fn rewrite(line: &str, comp: Option<usize>, v: f64, note: &str) -> Option<String> {
+/// by `v` (written to 0.1 µm or 0.1 mg), noting the fit and the value and comment it replaces.
+fn rewrite(line: &str, edits: &[(Option<usize>, f64, &str)]) -> Option<String> {
     let (head, rest) = line.split_once(':')?;
-    let value = rest.split('#').next()?.trim();
-    let new_value = match comp {
-        None => {
+    let (value, comment) = match rest.split_once('#') {
+        Some((v, c)) => (v.trim(), c.trim()),
+        None => (rest.trim(), ""),
+    };
+    let unit = edits.first()?.2;
+    let new_value = match edits {
+        [(None, v, _)] => {
             value.parse::<f64>().ok()?;
-            format!("{v}")
+            format!("{v:.7}")
         }
-        Some(c) => {
+        _ => {
             let inner = value.strip_prefix('[')?.strip_suffix(']')?;
             let mut parts: Vec<String> = inner.split(',').map(|s| s.trim().to_string()).collect();
             if parts.len() != 3 || parts.iter().any(|p| p.parse::<f64>().is_err()) {
                 return None;
             }
-            parts[c] = format!("{v}");
+            for (c, v, _) in edits {
+                parts[(*c)?] = format!("{v:.7}");
+            }
             format!("[{}]", parts.join(", "))
         }
     };
-    Some(format!("{head}: {new_value}   # {note}"))
+    let was = if comment.is_empty() {
+        value.to_string()
+    } else {
+        format!("{value}  {comment}")
+    };
+    Some(format!(
+        "{head}: {new_value}   # fitted by dragline calibrate ({unit}); before: {was}"
+    ))
 }
 
 /// The calibrated rig file text: `source_text` (the input rig's YAML) with every fitted value
@@ -69,7 +82,7 @@ pub fn calibrated_text(
     header: &[String],
 ) -> Result<String, String> {
     let mut lines: Vec<String> = source_text.lines().map(str::to_string).collect();
-    let mut edited: Vec<Vec<(Option<usize>, f64)>> = vec![Vec::new(); lines.len()];
+    let mut edited: Vec<Vec<(Option<usize>, f64, &str)>> = vec![Vec::new(); lines.len()];
     for (p, f) in params.iter().zip(fitted) {
         for (path, comp, v) in file_entries(fitted_rig, p, f.value) {
             let i = find(&lines, &path).ok_or_else(|| {
@@ -78,20 +91,20 @@ pub fn calibrated_text(
                     path.join(".")
                 )
             })?;
-            edited[i].push((comp, v));
+            edited[i].push((comp, v, p.unit));
         }
     }
     for (i, edits) in edited.iter().enumerate() {
-        for (comp, v) in edits {
-            let note = "fitted by dragline calibrate (m or kg; see the header)";
-            lines[i] = rewrite(&lines[i], *comp, *v, note).ok_or_else(|| {
-                format!(
-                    "line {}: `{}` is not written as a number or an [x, y, z] list; cannot write the fitted value",
-                    i + 1,
-                    lines[i].trim()
-                )
-            })?;
+        if edits.is_empty() {
+            continue;
         }
+        lines[i] = rewrite(&lines[i], edits).ok_or_else(|| {
+            format!(
+                "line {}: `{}` is not written as a number or an [x, y, z] list; cannot write the fitted value",
+                i + 1,
+                lines[i].trim()
+            )
+        })?;
     }
     let mut out: Vec<String> = header.iter().map(|h| format!("# {h}")).collect();
     out.extend(lines);
@@ -99,7 +112,7 @@ pub fn calibrated_text(
     let back = parse_rig(&text).map_err(|e| format!("the written rig does not load: {e}"))?;
     for (p, f) in params.iter().zip(fitted) {
         let got = super::params::get(&back, &p.target);
-        if (got - f.value).abs() > 1e-12 * f.value.abs().max(1.0) {
+        if (got - f.value).abs() > 1e-7 {
             return Err(format!("{} reads back as {got}, not {}", p.name, f.value));
         }
     }
@@ -122,13 +135,13 @@ mod tests {
         assert_eq!(find(&lines, &p(&["machine", "hoist_reel_offset"])), Some(2));
         assert_eq!(find(&lines, &p(&["bodies", "arch"])), None);
         assert_eq!(
-            rewrite(&lines[1], Some(2), 3.5, "n").as_deref(),
-            Some("  boom_point: [1.0, 0.0, 3.5]   # n")
+            rewrite(&lines[1], &[(Some(2), 3.5, "m"), (Some(0), 1.5, "m")]).as_deref(),
+            Some("  boom_point: [1.5000000, 0.0, 3.5000000]   # fitted by dragline calibrate (m); before: [1.0, 0.0, 3.0]  old")
         );
         assert_eq!(
-            rewrite(&lines[2], None, 7.0, "n").as_deref(),
-            Some("  hoist_reel_offset: 7   # n")
+            rewrite(&lines[2], &[(None, 7.0, "m")]).as_deref(),
+            Some("  hoist_reel_offset: 7.0000000   # fitted by dragline calibrate (m); before: 6.858  x")
         );
-        assert_eq!(rewrite("  a: [1, 2]", Some(0), 1.0, "n"), None);
+        assert_eq!(rewrite("  a: [1, 2]", &[(Some(0), 1.0, "m")]), None);
     }
 }

@@ -28,39 +28,84 @@ impl Settled {
     }
 }
 
-/// Settle `rig` (its default preset) at every pose, on up to `threads` threads.
+/// Settle `rig` (its default preset) at every pose the way the paper's manoeuvre does: poses
+/// sharing a hoist length and azimuth form a cycle, settled from a slack start at the longest
+/// drag, then reeled in pose by pose (each settle starting from the last equilibrium). Cycles run
+/// in parallel on up to `threads` threads. Results are in the order of `poses`.
 pub fn settle_all(
     rig: &RigSpec,
     poses: &[MeasuredPose],
     threads: usize,
 ) -> Result<Vec<Settled>, String> {
     let preset = find_preset(rig, None).map_err(|e| e.to_string())?;
-    let one = |p: &MeasuredPose| -> Result<Settled, String> {
-        let mut sim = Simulator::new(rig.clone(), preset.clone(), &command(p))
-            .map_err(|e| format!("line {}: {e}", p.line))?;
-        let report = sim.settle();
-        let eq = sim.equilibrium();
-        Ok(Settled {
-            line: p.line,
-            converged: report.converged,
-            unreachable: eq.unreachable.map(|u| u.reason),
-            slack: eq
-                .pose
-                .segments
-                .iter()
-                .filter(|s| s.slack)
-                .map(|s| s.name.clone())
-                .collect(),
-            cg_m: eq.pose.bucket.cg_m,
-            carry_angle_deg: eq.pose.carry_angle_deg,
-        })
+    let mut cycles: Vec<Vec<usize>> = Vec::new();
+    for (i, p) in poses.iter().enumerate() {
+        let same = |c: &Vec<usize>| {
+            let q = &poses[c[0]];
+            q.hoist_m == p.hoist_m && q.azimuth_rad == p.azimuth_rad
+        };
+        match cycles.iter_mut().find(|c| same(c)) {
+            Some(c) => c.push(i),
+            None => cycles.push(vec![i]),
+        }
+    }
+    for c in &mut cycles {
+        c.sort_by(|a, b| poses[*b].drag_m.total_cmp(&poses[*a].drag_m));
+    }
+    let cycle = |c: &[usize]| -> Result<Vec<(usize, Settled)>, String> {
+        let mut sim: Option<Simulator> = None;
+        let mut out = Vec::new();
+        for &i in c {
+            let p = &poses[i];
+            let cmd = command(p);
+            let s = match sim.as_mut() {
+                Some(s) => {
+                    s.command(&cmd)
+                        .map_err(|e| format!("line {}: {e}", p.line))?;
+                    s
+                }
+                None => sim.insert(
+                    Simulator::new(rig.clone(), preset.clone(), &cmd)
+                        .map_err(|e| format!("line {}: {e}", p.line))?,
+                ),
+            };
+            let report = s.settle();
+            let eq = s.equilibrium();
+            out.push((
+                i,
+                Settled {
+                    line: p.line,
+                    converged: report.converged,
+                    unreachable: eq.unreachable.map(|u| u.reason),
+                    slack: eq
+                        .pose
+                        .segments
+                        .iter()
+                        .filter(|s| s.slack)
+                        .map(|s| s.name.clone())
+                        .collect(),
+                    cg_m: eq.pose.bucket.cg_m,
+                    carry_angle_deg: eq.pose.carry_angle_deg,
+                },
+            ));
+        }
+        Ok(out)
     };
-    let threads = threads.clamp(1, poses.len().max(1));
-    let chunk = poses.len().div_ceil(threads).max(1);
-    let results: Vec<Result<Vec<Settled>, String>> = std::thread::scope(|s| {
-        let handles: Vec<_> = poses
-            .chunks(chunk)
-            .map(|c| s.spawn(move || c.iter().map(one).collect::<Result<Vec<_>, _>>()))
+    let threads = threads.clamp(1, cycles.len().max(1));
+    let per = cycles.len().div_ceil(threads).max(1);
+    let results: Vec<Result<Vec<(usize, Settled)>, String>> = std::thread::scope(|s| {
+        let handles: Vec<_> = cycles
+            .chunks(per)
+            .map(|group| {
+                let cycle = &cycle;
+                s.spawn(move || {
+                    let mut all = Vec::new();
+                    for c in group {
+                        all.extend(cycle(c)?);
+                    }
+                    Ok(all)
+                })
+            })
             .collect();
         handles
             .into_iter()
@@ -70,11 +115,15 @@ pub fn settle_all(
             })
             .collect()
     });
-    let mut out = Vec::with_capacity(poses.len());
+    let mut out: Vec<Option<Settled>> = vec![None; poses.len()];
     for r in results {
-        out.extend(r?);
+        for (i, s) in r? {
+            out[i] = Some(s);
+        }
     }
-    Ok(out)
+    out.into_iter()
+        .map(|s| s.ok_or_else(|| "a pose was not settled".to_string()))
+        .collect()
 }
 
 /// The settled poses as predictions (for residuals against the measurements).

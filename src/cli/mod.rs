@@ -1,6 +1,7 @@
 //! The command line: thin adapters around the library.
 
 pub mod bag_info;
+pub mod calibrate;
 pub mod chart;
 pub mod common;
 pub mod maneuver;
