@@ -1,0 +1,93 @@
+//! The paper's three-cycle pose chart on the reference rig (`cargo bench --bench chart`):
+//! hoist 31, 28.8 and 26.9 ft; drag 11 to 15 ft by 0.25 ft (51 points), static method with the
+//! chart's default rest check, on rayon pools of 1 and 2 threads (this machine's cores).
+//!
+//! Criterion reports the medians; the summary printed at the end repeats them with the ratio
+//! and the points' status counts.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use dragline::chart::{run, Chart, ChartSpec, Method, Status};
+use dragline::rig::{reference_rig, ArtificialPreset, RigSpec};
+use dragline::settle::find_preset;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+const FT: f64 = 0.3048;
+
+fn spec() -> ChartSpec {
+    ChartSpec {
+        hoist_m: [31.0, 28.8, 26.9].iter().map(|f| f * FT).collect(),
+        drag_m: (0..=16).map(|k| (11.0 + 0.25 * k as f64) * FT).collect(),
+        azimuth_rad: 0.0,
+        payload: None,
+        method: Method::Static,
+        rest_hold_s: None,
+    }
+}
+
+fn chart(pool: &rayon::ThreadPool, rig: &RigSpec, preset: &ArtificialPreset) -> Chart {
+    let s = spec();
+    pool.install(|| run(rig, preset, &s, &|_| {}))
+        .expect("the chart runs")
+}
+
+/// Median wall time (s) of `f` over `n` runs.
+fn median(n: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..n)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(|a, b| a.total_cmp(b));
+    t[n / 2]
+}
+
+fn bench(c: &mut Criterion) {
+    let rig = reference_rig();
+    let preset = find_preset(&rig, None).expect("default preset");
+    let pools: Vec<(usize, rayon::ThreadPool)> = [1, 2]
+        .into_iter()
+        .map(|n| {
+            let p = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .expect("thread pool");
+            (n, p)
+        })
+        .collect();
+    let mut g = c.benchmark_group("chart");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    for (n, pool) in &pools {
+        g.bench_function(format!("three cycles, 51 points, {n} thread(s)"), |b| {
+            b.iter(|| black_box(chart(pool, &rig, &preset)))
+        });
+    }
+    g.finish();
+
+    let sample = chart(&pools[0].1, &rig, &preset);
+    let count = |s: Status| sample.points().filter(|p| p.status == s).count();
+    let t1 = median(11, || {
+        black_box(chart(&pools[0].1, &rig, &preset));
+    });
+    let t2 = median(11, || {
+        black_box(chart(&pools[1].1, &rig, &preset));
+    });
+    println!(
+        "summary: three-cycle chart ({} points: {} converged, {} unreachable, {} not converged)",
+        sample.points().count(),
+        count(Status::Converged),
+        count(Status::Unreachable),
+        count(Status::NotConverged)
+    );
+    println!(
+        "summary: median of 11 runs: 1 thread {:.1} ms, 2 threads {:.1} ms, ratio 1/2 threads {:.2}",
+        t1 * 1e3,
+        t2 * 1e3,
+        t1 / t2
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
