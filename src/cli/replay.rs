@@ -175,6 +175,13 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     );
     let mut warnings: Vec<String> = setup.warnings.clone();
     warnings.extend(content.warnings.iter().cloned());
+    for s in plan.steps.iter().filter(|s| s.target_seq.is_none()) {
+        warnings.push(format!(
+            "an answer for hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad matches no command in the bag \
+             (commands missing from the recording, or a base reset after a refused settle): settled at the answer's own command",
+            s.command.hoist_length_m, s.command.drag_length_m, s.command.boom_azimuth_rad
+        ));
+    }
     for t in &content.unknown_topics {
         warnings.push(format!(
             "topic {t} is not part of the node's interface: ignored"
@@ -302,7 +309,7 @@ fn print_header(
         setup.initial_source
     );
     println!(
-        "commands: {} messages, {} accepted, {} rejected by the limits, {} superseded mid-settle (latest wins), {} unanswered at the end; {} recorded answers",
+        "commands: {} message(s), {} accepted, {} rejected by the limits, {} superseded mid-settle (latest wins), {} unanswered at the end; {} recorded answers",
         c.messages, c.accepted, c.rejected, c.superseded, c.unanswered, c.answers
     );
     println!(
@@ -324,7 +331,7 @@ fn print_settle(n: usize, total: usize, r: &SettleResult) {
         Some(_) => "NOT converged",
         None => "(no answer)",
     };
-    let replayed = format!("{} {:.2} s", r.replayed_outcome, r.simulated_time_s);
+    let replayed = format!("{}, {:.2} s sim", r.replayed_outcome, r.simulated_time_s);
     let (dp, dc, dt) = match &r.comparison {
         Some(k) => (
             format!("{:.6}", k.max_position_m * 1e3),

@@ -12,9 +12,12 @@ use crate::model::Pose;
 /// 1e-6 of the rig weight, held 0.1 s). Two settles that reach that criterion along different
 /// paths (a command superseded mid-settle) may still differ by the motion left inside it: a
 /// residual swing of the slowest pendulum mode (about 2.6 rad/s) at the speed bound has an
-/// amplitude of 1e-4 / 2.6 = 0.04 mm, so 0.1 mm; its angle at the bucket's size, a few
-/// thousandths of a degree, so 0.01°; and the tension changes it causes, well under 1e-4 of the
-/// segment's tension, so 1e-4 relative, with a floor of 1e-3 N for nearly slack segments. A replay
+/// amplitude of 1e-4 / 2.6 = 0.04 mm, so 0.1 mm; the same 0.04 mm between the bucket's
+/// trunnions and drag hitches (0.29 m apart on the reference rig) tilts it 0.008°, so 0.01°; the
+/// force bound (1e-6 of the 77 N rig weight on any mass) is far below 1e-4 of a segment's
+/// tension (0.3 mN on the lightest taut chain), so 1e-4 relative, with a floor of 1 mN for nearly
+/// slack segments. Measured: a command superseded after 0.6 s lands 1.4e-10 m and 1.7e-8° from
+/// the direct settle (`tests/cli_replay.rs`); a replay
 /// along the node's own path reproduces the equilibrium exactly (deviation 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Tolerances {
