@@ -1,20 +1,22 @@
 //! Command-to-converged-state latency of the real node over DDS, for a 0.5 ft drag step (the
-//! paper's step: 15.1 ft ↔ 14.6 ft, hoist 26.25 ft), and how much of it is not the engine.
+//! paper's step: 15.1 ft ↔ 14.6 ft, hoist 26.25 ft), with recording on and off, and how much
+//! of it is not the engine.
 //!
-//! A plain harness. The node runs as its own process (`target/release/dragline`); a ros2-client
-//! peer in this process publishes `std_msgs/Float64` on `/dragline/drag_length_cmd` and awaits
-//! the `state` answering it (`report.converged`). Per run:
+//! A plain harness. Two nodes run as their own processes (`target/release/dragline`) on two
+//! DDS domains: one recording (the default, to a temporary `bag_directory`), one with
+//! `-p record:=false`. A ros2-client peer in this process publishes `std_msgs/Float64` on each
+//! one's `/dragline/drag_length_cmd` and awaits the `state` answering it (`report.converged`),
+//! alternating between the two nodes (and swapping which goes first every round, as the
+//! machine's load drifts); only one settles at a time. Per run:
 //! - `latency`: publish → converged `state` received;
 //! - `node engine`: the node's own settle wall time (`state.report.wall_time`);
-//! - `beyond engine`: latency − node engine (DDS both ways, inbox pickup, building and
-//!   publishing the answer).
+//! - `beyond engine`: latency − node engine (DDS both ways, inbox pickup, building, tapping,
+//!   recording and publishing the answer).
 //!
-//! After each run the same settle is repeated in this process on a `Simulator` (same rig,
-//! preset and command sequence, the node idle meanwhile): the engine's own time without DDS,
-//! paired in time with the node's run (the machine's load drifts).
+//! Printed: medians and p99 of each, per variant, and the ratios on / off of the medians.
 //!
-//! `.ci/netns-run cargo bench --bench node_latency` (`-- quick` for 4 runs instead of 12;
-//! `NODE_LATENCY_RUNS=N` to choose). Refuses to open DDS outside a loopback-only namespace.
+//! `.ci/netns-run cargo bench --bench node_latency` (`-- quick` for 4 runs of each instead of
+//! 12; `NODE_LATENCY_RUNS=N` to choose). Refuses to open DDS outside a loopback-only namespace.
 
 use std::time::{Duration, Instant};
 
@@ -22,12 +24,10 @@ use dragline::node::context::RosEnvironment;
 use dragline::node::interface::{COMMAND_QOS, LATCHED_QOS};
 use dragline::node::msgs::{EquilibriumState, Float64, RosType};
 use dragline::node::names::to_ros2_client_name;
-use dragline::node::params::PAPER_INITIAL;
-use dragline::rig::reference_rig;
-use dragline::settle::{Command, Simulator};
 use futures::StreamExt;
-use ros2_client::{NodeName, NodeOptions};
+use ros2_client::{NodeName, NodeOptions, Publisher};
 
+/// The recording node's domain; the other one is on the next.
 const DOMAIN: u16 = 49;
 
 fn ft(x: f64) -> f64 {
@@ -80,101 +80,108 @@ impl Drop for Child {
     }
 }
 
-fn targets(runs: usize) -> Vec<f64> {
-    (0..runs)
-        .map(|i| if i % 2 == 0 { ft(14.6) } else { ft(15.1) })
-        .collect()
+/// One node under test and this process's endpoints on its domain.
+struct Target {
+    label: &'static str,
+    _child: Child,
+    _ctx: ros2_client::Context,
+    node: ros2_client::Node,
+    drag: Publisher<Float64>,
+    state: ros2_client::Subscription<EquilibriumState>,
+    next_drag: f64,
+    latency: Vec<f64>,
+    engine: Vec<f64>,
 }
 
-/// The in-process engine: cold-started and settled at the node's startup command, then one
-/// settle per target, timed.
-struct Local(Simulator);
-
-impl Local {
-    fn new() -> Local {
-        let mut sim =
-            Simulator::with_preset_name(reference_rig(), None, &PAPER_INITIAL).expect("simulator");
-        sim.settle();
-        Local(sim)
-    }
-
-    fn settle(&mut self, drag: f64) -> f64 {
-        let cmd = Command {
-            drag_length_m: drag,
-            ..PAPER_INITIAL
-        };
-        let t0 = Instant::now();
-        self.0.command(&cmd).expect("command");
-        let r = self.0.settle();
-        let _ = self.0.equilibrium();
-        assert!(r.converged);
-        t0.elapsed().as_secs_f64()
-    }
-}
-
-async fn over_dds(runs: usize, local: &mut Local) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let _node = Child(
-        std::process::Command::new(env!("CARGO_BIN_EXE_dragline"))
-            .arg("node")
-            .env("ROS_DOMAIN_ID", DOMAIN.to_string())
-            .env("RUST_LOG", "error")
-            .stdin(std::process::Stdio::null())
-            .spawn()
-            .expect("start target/release/dragline"),
-    );
-    let d = DOMAIN.to_string();
-    let ctx = RosEnvironment::from_vars(|k| (k == "ROS_DOMAIN_ID").then(|| d.clone()))
-        .expect("environment")
-        .create_context()
-        .expect("DDS context");
-    let mut node = ctx
-        .new_node(
-            NodeName::new("/bench", "latency").expect("name"),
-            NodeOptions::new().enable_rosout(false),
-        )
-        .expect("node");
-    let spinner = node.spinner().expect("spinner");
-    tokio::spawn(spinner.spin());
-    let state_topic = node
-        .create_topic(
-            &to_ros2_client_name("/dragline/state").expect("name"),
-            EquilibriumState::message_type_name(),
-            &LATCHED_QOS.ros2_client(),
-        )
-        .expect("topic");
-    let state = node
-        .create_subscription::<EquilibriumState>(&state_topic, Some(LATCHED_QOS.ros2_client()))
-        .expect("subscription");
-    let cmd_topic = node
-        .create_topic(
-            &to_ros2_client_name("/dragline/drag_length_cmd").expect("name"),
-            Float64::message_type_name(),
-            &COMMAND_QOS.ros2_client(),
-        )
-        .expect("topic");
-    let drag = node
-        .create_publisher::<Float64>(&cmd_topic, Some(COMMAND_QOS.ros2_client()))
-        .expect("publisher");
-    let mut states = Box::pin(state.async_stream());
-    // The startup settle (cold start) first.
-    loop {
-        let next = tokio::time::timeout(Duration::from_secs(120), states.next())
-            .await
-            .expect("no startup state within 120 s");
-        if let Some(Ok((s, _))) = next {
-            if s.report.converged {
-                break;
-            }
+impl Target {
+    async fn start(label: &'static str, domain: u16, params: &[&str]) -> Target {
+        let child = Child(
+            std::process::Command::new(env!("CARGO_BIN_EXE_dragline"))
+                .arg("node")
+                .arg("--ros-args")
+                .args(params.iter().flat_map(|p| ["-p", p]))
+                .env("ROS_DOMAIN_ID", domain.to_string())
+                .env("RUST_LOG", "error")
+                .stdin(std::process::Stdio::null())
+                .spawn()
+                .expect("start target/release/dragline"),
+        );
+        let d = domain.to_string();
+        let ctx = RosEnvironment::from_vars(|k| (k == "ROS_DOMAIN_ID").then(|| d.clone()))
+            .expect("environment")
+            .create_context()
+            .expect("DDS context");
+        let mut node = ctx
+            .new_node(
+                NodeName::new("/bench", "latency").expect("name"),
+                NodeOptions::new().enable_rosout(false),
+            )
+            .expect("node");
+        let spinner = node.spinner().expect("spinner");
+        tokio::spawn(spinner.spin());
+        let state_topic = node
+            .create_topic(
+                &to_ros2_client_name("/dragline/state").expect("name"),
+                EquilibriumState::message_type_name(),
+                &LATCHED_QOS.ros2_client(),
+            )
+            .expect("topic");
+        let state = node
+            .create_subscription::<EquilibriumState>(&state_topic, Some(LATCHED_QOS.ros2_client()))
+            .expect("subscription");
+        let cmd_topic = node
+            .create_topic(
+                &to_ros2_client_name("/dragline/drag_length_cmd").expect("name"),
+                Float64::message_type_name(),
+                &COMMAND_QOS.ros2_client(),
+            )
+            .expect("topic");
+        let drag = node
+            .create_publisher::<Float64>(&cmd_topic, Some(COMMAND_QOS.ros2_client()))
+            .expect("publisher");
+        Target {
+            label,
+            _child: child,
+            _ctx: ctx,
+            node,
+            drag,
+            state,
+            next_drag: ft(14.6),
+            latency: Vec::new(),
+            engine: Vec::new(),
         }
     }
-    while drag.get_subscription_count(&node) == 0 {
-        tokio::time::sleep(Duration::from_millis(20)).await;
+
+    /// Waits for the startup settle (cold start) and the command reader.
+    async fn ready(&mut self) {
+        let mut states = Box::pin(self.state.async_stream());
+        loop {
+            let next = tokio::time::timeout(Duration::from_secs(120), states.next())
+                .await
+                .expect("no startup state within 120 s");
+            if let Some(Ok((s, _))) = next {
+                if s.report.converged {
+                    break;
+                }
+            }
+        }
+        while self.drag.get_subscription_count(&self.node) == 0 {
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
     }
-    tokio::time::sleep(Duration::from_millis(500)).await;
-    let (mut latency, mut engine, mut own) = (Vec::new(), Vec::new(), Vec::new());
-    for (i, target) in targets(runs).into_iter().enumerate() {
+
+    /// One 0.5 ft step, timed.
+    async fn step(&mut self, i: usize) {
+        let target = self.next_drag;
+        self.next_drag = if target == ft(14.6) {
+            ft(15.1)
+        } else {
+            ft(14.6)
+        };
+        let mut states = Box::pin(self.state.async_stream());
         let t0 = Instant::now();
-        drag.async_publish(Float64 { data: target })
+        self.drag
+            .async_publish(Float64 { data: target })
             .await
             .expect("publish");
         let s = loop {
@@ -189,22 +196,45 @@ async fn over_dds(runs: usize, local: &mut Local) -> (Vec<f64>, Vec<f64>, Vec<f6
         };
         let dt = t0.elapsed().as_secs_f64();
         assert!(s.report.converged, "run {i}: {}", s.report.message);
-        // Let the node's follow-up publications (diagnostics, rosout) go out, then the same
-        // settle here while the node is idle.
-        tokio::time::sleep(Duration::from_millis(200)).await;
-        let here = tokio::task::block_in_place(|| local.settle(target));
         println!(
-            "run {i:>2}: drag -> {target:.5} m   latency {:>8.2} ms   node engine {:>8.2} ms   beyond {:>6.2} ms   in-process {:>8.2} ms",
+            "run {i:>2} {:<13} drag -> {target:.5} m   latency {:>8.2} ms   node engine {:>8.2} ms   beyond {:>6.2} ms",
+            self.label,
             dt * 1e3,
             s.report.wall_time * 1e3,
             (dt - s.report.wall_time) * 1e3,
-            here * 1e3
         );
-        latency.push(dt);
-        engine.push(s.report.wall_time);
-        own.push(here);
+        self.latency.push(dt);
+        self.engine.push(s.report.wall_time);
+        // Let the node's follow-up publications (diagnostics, rosout) go out.
+        tokio::time::sleep(Duration::from_millis(200)).await;
     }
-    (latency, engine, own)
+
+    fn beyond(&self) -> Vec<f64> {
+        self.latency
+            .iter()
+            .zip(&self.engine)
+            .map(|(x, y)| x - y)
+            .collect()
+    }
+}
+
+async fn on_and_off(runs: usize, bag_dir: &str) -> (Target, Target) {
+    let bag_param = format!("bag_directory:={bag_dir}");
+    let mut on = Target::start("recording on", DOMAIN, &[bag_param.as_str()]).await;
+    let mut off = Target::start("recording off", DOMAIN + 1, &["record:=false"]).await;
+    on.ready().await;
+    off.ready().await;
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    for i in 0..runs {
+        if i % 2 == 0 {
+            on.step(i).await;
+            off.step(i).await;
+        } else {
+            off.step(i).await;
+            on.step(i).await;
+        }
+    }
+    (on, off)
 }
 
 fn main() {
@@ -229,15 +259,59 @@ fn main() {
         .enable_all()
         .build()
         .expect("runtime");
-    println!("node_latency: {runs} runs of a 0.5 ft drag step (15.1 <-> 14.6 ft, hoist 26.25 ft) over DDS on loopback");
-    let mut local = Local::new();
-    let (latency, node_engine, engine) = rt.block_on(over_dds(runs, &mut local));
-    rt.shutdown_timeout(Duration::from_millis(500));
-    let diff = |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x - y).collect() };
+    println!(
+        "node_latency: {runs} runs each of a 0.5 ft drag step (15.1 <-> 14.6 ft, hoist 26.25 ft) \
+         over DDS on loopback, recording on and off, alternating"
+    );
+    let bags = tempfile::Builder::new()
+        .prefix("node_latency_bags")
+        .tempdir()
+        .expect("temporary bag directory");
+    let (on, off) = rt.block_on(on_and_off(runs, &bags.path().display().to_string()));
     println!();
-    row("command -> converged state", &latency);
-    row("node engine (report)", &node_engine);
-    row("beyond node engine", &diff(&latency, &node_engine));
-    row("in-process engine", &engine);
-    row("latency - in-process (paired)", &diff(&latency, &engine));
+    for t in [&on, &off] {
+        println!("{}:", t.label);
+        row("  command -> converged state", &t.latency);
+        row("  node engine (report)", &t.engine);
+        row("  beyond node engine", &t.beyond());
+    }
+    let median = |v: &[f64]| percentile(v, 50.0);
+    println!();
+    println!(
+        "on / off, median latency: {:.4}   median beyond engine: {:.2} ms on, {:.2} ms off ({:+.2} ms)",
+        median(&on.latency) / median(&off.latency),
+        median(&on.beyond()) * 1e3,
+        median(&off.beyond()) * 1e3,
+        (median(&on.beyond()) - median(&off.beyond())) * 1e3,
+    );
+    let paired: Vec<f64> = on
+        .latency
+        .iter()
+        .zip(&off.latency)
+        .map(|(a, b)| a / b)
+        .collect();
+    println!(
+        "on / off, median of the per-round ratios: {:.4} (min {:.4}, max {:.4}); the engine's own \
+         settle time varies this much from run to run on a loaded machine: {:.4}",
+        median(&paired),
+        paired.iter().copied().fold(f64::INFINITY, f64::min),
+        paired.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        median(&on.engine) / median(&off.engine),
+    );
+    println!(
+        "recording's share beyond the engine, of the median latency: {:.3} %",
+        (median(&on.beyond()) - median(&off.beyond())) / median(&off.latency) * 100.0
+    );
+    let bag_bytes: u64 = std::fs::read_dir(bags.path())
+        .map(|r| {
+            r.filter_map(Result::ok)
+                .filter_map(|e| e.metadata().ok())
+                .map(|m| m.len())
+                .sum()
+        })
+        .unwrap_or(0);
+    drop(on);
+    drop(off);
+    rt.shutdown_timeout(Duration::from_millis(500));
+    println!("bag written by the recording node: {bag_bytes} bytes");
 }
