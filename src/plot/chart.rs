@@ -2,7 +2,9 @@
 //! plane for every cycle, the carry angle against drag length, and every segment's largest
 //! tension against drag length.
 
-use super::{colour, err, extent, padded, text, Figure, PlotError, DESC_PX, LABEL_PX, NOTE_PX};
+use super::{
+    colour, err, extent, padded, text, tick, Figure, PlotError, DESC_PX, LABEL_PX, NOTE_PX,
+};
 use crate::chart::{Chart, ChartPoint, Status};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -395,27 +397,6 @@ pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
         }
     } else if t.len() < 3 {
         pick(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
-    } else {
-        t
-    }
-}
-
-/// A tick label: at most four significant digits, no trailing zeros.
-pub fn tick(v: f64) -> String {
-    let a = v.abs();
-    let decimals = if a == 0.0 || a >= 1000.0 {
-        0
-    } else {
-        (3 - a.log10().floor() as i32).clamp(0, 6) as usize
-    };
-    let t = format!("{v:.decimals$}");
-    let t = if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    };
-    if t == "-0" {
-        "0".into()
     } else {
         t
     }

@@ -1,7 +1,7 @@
 //! Time histories of a manoeuvre, after the paper's figures 6-8: bucket CG x and z and the
 //! carry angle against time, one line per run (with and without the artificial loads).
 
-use super::{colour, err, extent, padded, text, Figure, PlotError, DESC_PX, LABEL_PX};
+use super::{colour, err, extent, padded, text, tick, Figure, PlotError, DESC_PX, LABEL_PX};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -60,6 +60,14 @@ impl Quantity {
         }
     }
 
+    /// Where the legend goes: away from the line's path (x falls, z and the angle rise).
+    fn legend_at(self) -> SeriesLabelPosition {
+        match self {
+            Quantity::BucketX => SeriesLabelPosition::UpperRight,
+            Quantity::BucketZ | Quantity::CarryAngle => SeriesLabelPosition::LowerRight,
+        }
+    }
+
     /// Smallest span of the value axis (m or deg), so that a still line is not blown up.
     fn min_span(self) -> f64 {
         match self {
@@ -106,6 +114,8 @@ impl Figure for HistoryFigure<'_> {
         ch.configure_mesh()
             .x_desc("time (s)")
             .y_desc(q.axis())
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
             .axis_desc_style(text(DESC_PX))
             .label_style(text(LABEL_PX))
             .light_line_style(RGBColor(235, 235, 235))
@@ -132,7 +142,7 @@ impl Figure for HistoryFigure<'_> {
             });
         }
         ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(q.legend_at())
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
             .label_font(text(LABEL_PX))

@@ -120,3 +120,24 @@ pub fn extent(v: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
 pub fn text(px: u32) -> TextStyle<'static> {
     (FAMILY, px).into_font().color(&BLACK)
 }
+
+/// A tick label: at most four significant digits, no trailing zeros.
+pub fn tick(v: f64) -> String {
+    let a = v.abs();
+    let decimals = if a == 0.0 || a >= 1000.0 {
+        0
+    } else {
+        (3 - a.log10().floor() as i32).clamp(0, 6) as usize
+    };
+    let t = format!("{v:.decimals$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" {
+        "0".into()
+    } else {
+        t
+    }
+}
