@@ -464,3 +464,94 @@ fn files_that_are_not_replayable_bags_are_refused_with_exit_code_2() {
     let (out, _) = replay(&[two.to_str().expect("utf-8"), "--position-tol", "-1"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A topic as a Humble `ros2 bag record` describes it: QoS policies as integers.
+fn humble_topic<M: RosType>(topic: &str, qos: Qos) -> Arc<TopicInfo> {
+    TopicInfo::new(
+        topic,
+        M::TYPE_NAME,
+        M::definition(),
+        offered_qos_profiles_yaml(&[qos.recorded()], QosYamlStyle::Integers),
+    )
+}
+
+#[test]
+fn a_rosbag2_recording_without_the_nodes_metadata_replays_from_its_first_state() {
+    // As `ros2 bag record` of a node started at drag 14.6 ft under /crane, which was then sent
+    // 15.1 ft: no `dragline` metadata, Humble QoS spelling, only state and commands recorded.
+    let f = fixture();
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = tmp(&dir, "rosbag2.mcap");
+    let mut w = BagWriter::create(&bag, &BagWriteOptions::default()).expect("create bag");
+    let state_topic =
+        humble_topic::<dragline::node::msgs::EquilibriumState>("/crane/state", LATCHED_QOS);
+    let cmd_topic = humble_topic::<Float64>("/crane/drag_length_cmd", COMMAND_QOS);
+    let (st, cmd) = (
+        w.add_topic(&state_topic).expect("t"),
+        w.add_topic(&cmd_topic).expect("t"),
+    );
+    let state = |eq: &Equilibrium, stamp: u64| {
+        publish::state(
+            &eq.command,
+            Time::from_nanos(stamp as i64),
+            &eq.pose,
+            &eq.report,
+            &f.settings,
+            Time::from_nanos(stamp as i64),
+        )
+    };
+    // The node's startup answer at 14.6 ft (from a warm start here; the replay starts cold).
+    w.write(
+        st,
+        1,
+        T0_NS,
+        T0_NS,
+        &to_cdr(&state(&f.step, T0_NS - S)).expect("cdr"),
+    )
+    .expect("write");
+    let sent = T0_NS + S;
+    w.write(
+        cmd,
+        1,
+        sent + 200_000,
+        sent,
+        &to_cdr(&Float64 { data: 15.1 * FT }).expect("cdr"),
+    )
+    .expect("write");
+    w.write(
+        st,
+        2,
+        T0_NS + 7 * S,
+        T0_NS + 7 * S,
+        &to_cdr(&state(&f.initial, sent)).expect("cdr"),
+    )
+    .expect("write");
+    w.finish().expect("finish");
+
+    let (out, j) = replay(&[bag.to_str().expect("utf-8"), "--json"]);
+    let j = j.expect("JSON on stdout");
+    assert_eq!(out.status.code(), Some(0), "{j:#}");
+    assert_eq!(j["namespace"], "/crane");
+    assert_eq!(j["rig"], "embedded reference rig");
+    assert_eq!(j["initial"]["drag_length_m"], 14.6 * FT);
+    assert_eq!(
+        j["initial_source"],
+        "the bag's first state, before any command"
+    );
+    assert!(
+        j["warnings"]
+            .to_string()
+            .contains("no `dragline` metadata record"),
+        "{}",
+        j["warnings"]
+    );
+    assert_eq!(j["run"]["compared"], 2);
+    assert_eq!(j["run"]["matched"], 2);
+    for s in settles(&j) {
+        let c = &s["comparison"];
+        println!(
+            "other path: position {} m, carry {} deg, tension {} rel",
+            c["max_position_m"], c["max_carry_angle_deg"], c["max_tension_rel"]
+        );
+    }
+}

@@ -148,8 +148,12 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         },
         preset: a.preset.clone(),
     };
-    let setup = Setup::from_metadata(&bag::node_metadata(&content.info), &overrides)
+    let mut setup = Setup::from_metadata(&bag::node_metadata(&content.info), &overrides)
         .map_err(|e| Failure::input(e.to_string()))?;
+    setup.adopt_first_answer(
+        content.answers.first().map(|a| (a.log_time_ns, a.command)),
+        content.commands.first().map(|c| c.log_time_ns),
+    );
     let answers: Vec<_> = content
         .answers
         .iter()

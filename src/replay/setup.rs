@@ -148,13 +148,37 @@ impl Setup {
             initial_source: if from_params {
                 "recorded parameters initial.*".into()
             } else {
-                "the node's default (the paper's manoeuvre start)".into()
+                DEFAULT_INITIAL.into()
             },
             namespace: first.and_then(|m| m.entries.get("namespace")).cloned(),
             warnings,
         })
     }
 }
+
+impl Setup {
+    /// For a bag without the node's parameters (a rosbag2 recording, say): when the bag's first
+    /// answer comes before its first command, that answer's command is the one the node started
+    /// at (its startup settle), and the replay cold-starts there too.
+    pub fn adopt_first_answer(
+        &mut self,
+        first_answer: Option<(u64, Command)>,
+        first_command_ns: Option<u64>,
+    ) {
+        if self.initial_source != DEFAULT_INITIAL {
+            return;
+        }
+        if let Some((t, c)) = first_answer {
+            if first_command_ns.is_none_or(|f| t < f) {
+                self.initial = c;
+                self.initial_source = "the bag's first state, before any command".into();
+            }
+        }
+    }
+}
+
+/// `initial_source` when neither the metadata nor the bag says where the node started.
+const DEFAULT_INITIAL: &str = "the node's default (the paper's manoeuvre start)";
 
 /// A params-file value as the parameter's type wants it (an integer for a double is that
 /// double, as the node takes it).
