@@ -198,7 +198,7 @@ pub fn play(
         }
         if !topic.is_ros2() || topic.type_name.split('/').nth(1) != Some("msg") {
             warnings.push(format!(
-                "{} ({}): not a ROS 2 message topic, not played",
+                "{} ({}): not a ROS 2 message topic (a service reply, or not CDR), not played",
                 topic.topic, topic.type_name
             ));
             continue;
