@@ -555,3 +555,48 @@ fn a_rosbag2_recording_without_the_nodes_metadata_replays_from_its_first_state()
         );
     }
 }
+
+#[test]
+fn publish_refuses_bad_input_before_opening_dds() {
+    // Each of these fails before a DDS participant exists, so it runs outside the namespace too.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = tmp(&dir, "notes.mcap");
+    std::fs::write(&text, "not a bag\n").expect("write");
+    let inputs_only = tmp(&dir, "commands.mcap");
+    let mut w = BagWriter::create(&inputs_only, &BagWriteOptions::default()).expect("bag");
+    let t = humble_topic::<Float64>("/dragline/drag_length_cmd", COMMAND_QOS);
+    let ch = w.add_topic(&t).expect("topic");
+    w.write(
+        ch,
+        1,
+        T0_NS,
+        T0_NS,
+        &to_cdr(&Float64 { data: 4.4 }).expect("cdr"),
+    )
+    .expect("write");
+    w.finish().expect("finish");
+    for (args, needle) in [
+        (
+            vec![text.to_str().expect("utf-8"), "--publish"],
+            "not an MCAP file",
+        ),
+        (
+            vec![inputs_only.to_str().expect("utf-8"), "--publish"],
+            "no output topics to play",
+        ),
+        (
+            vec![
+                inputs_only.to_str().expect("utf-8"),
+                "--publish",
+                "--rate",
+                "0",
+            ],
+            "--rate 0",
+        ),
+    ] {
+        let (out, _) = replay(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+    }
+}
