@@ -137,6 +137,14 @@ fn recovers_four_perturbed_parameters_within_three_sigma() {
         TRUE_ARCH_X,
         TRUE_HITCH_Z,
     ];
+    eprintln!(
+        "condition number {:.1} -> {:.1}, reduced chi-square {:.3}, RMS before {} after {}",
+        num(&v["fit"]["condition_start"]),
+        num(&v["fit"]["condition_end"]),
+        num(&v["fit"]["reduced_chi2"]),
+        v["fit"]["rms_before"],
+        v["fit"]["rms_after"]
+    );
     let params = v["fit"]["parameters"].as_array().expect("parameters");
     assert_eq!(params.len(), 4);
     for (p, t) in params.iter().zip(truth) {
@@ -278,6 +286,38 @@ fn refuses_a_parameter_the_data_cannot_see() {
 }
 
 #[test]
+fn refuses_parameters_the_data_see_only_together() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("never.yaml");
+    // Left and right drag hitch heights fitted separately: carry angles (in the boom plane) see
+    // only their mean.
+    let o = run(&[
+        "calibrate",
+        "--measured",
+        paper_csv(),
+        "--fit",
+        "bodies.bucket.points.drag_hitch_left.z,bodies.bucket.points.drag_hitch_right.z",
+        "--out",
+        out.to_str().expect("path"),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let t = text(&o);
+    assert!(
+        t.contains("not identifiable") && t.contains("condition number"),
+        "{t}"
+    );
+    assert!(
+        t.contains("x bodies.bucket.points.drag_hitch_left.z"),
+        "{t}"
+    );
+    assert!(
+        t.contains("x bodies.bucket.points.drag_hitch_right.z"),
+        "{t}"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
 fn bad_input_is_a_clear_error_with_exit_2() {
     let dir = tempfile::tempdir().expect("tmp");
     let write = |name: &str, body: &str| {
@@ -320,6 +360,14 @@ fn bad_input_is_a_clear_error_with_exit_2() {
                 "trunnion_left",
                 "machine.hoist_reel_offset",
             ],
+        ),
+        (
+            write(
+                "far.csv",
+                "hoist_m,drag_m,carry_angle_deg\n8.0,4.4,-50\n50,4.4,-50\n",
+            ),
+            arch,
+            vec!["line 3", "hoist_length = 50", "[7.2, 10.4]"],
         ),
         (
             paper_csv().to_string(),

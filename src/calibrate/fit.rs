@@ -13,11 +13,13 @@ use serde::Serialize;
 /// Below this, moving a parameter across its whole plausible range changes the weighted
 /// residuals by less than this many sigma (to first order): the data cannot see it.
 pub const MIN_SENSITIVITY_SIGMA: f64 = 0.01;
-/// Condition number of the column-normalised weighted Jacobian above which the fit is refused
-/// (parameters so nearly collinear that their covariance is meaningless).
-pub const MAX_CONDITION: f64 = 1e6;
+/// Condition number of the column-normalised weighted Jacobian above which the fit is refused:
+/// parameters so nearly collinear that the data see only a combination (the covariance grows
+/// as its square). Measured: the paper fit 26, the synthetic recovery of four parameters 3.0, a
+/// left/right pair fitted separately from in-plane data 1.2e4.
+pub const MAX_CONDITION: f64 = 1e3;
 /// Condition number above which the report warns.
-pub const WARN_CONDITION: f64 = 1e3;
+pub const WARN_CONDITION: f64 = 1e2;
 /// Correlation magnitude above which the report warns.
 pub const WARN_CORRELATION: f64 = 0.95;
 
@@ -102,7 +104,9 @@ pub enum FitError {
         observations: usize,
         parameters: usize,
     },
-    #[error("the starting rig gives no usable equilibrium at measured {0}: fix the rig or the measured lengths")]
+    #[error(
+        "the starting rig cannot be used at measured {0}: fix the rig or the measured lengths"
+    )]
     Start(String),
     #[error("not identifiable: {0}")]
     NotIdentifiable(String),
@@ -248,10 +252,10 @@ fn check_identifiable(j: &DMatrix<f64>, params: &[Parameter]) -> Result<f64, Fit
             .iter()
             .enumerate()
             .filter(|(k, _)| v[(0, *k)].abs() > 0.2)
-            .map(|(k, p)| format!("{} ({:+.2})", p.name, v[(0, k)]))
+            .map(|(k, p)| format!("{:+.2} x {}", v[(0, k)], p.name))
             .collect();
         return Err(FitError::NotIdentifiable(format!(
-            "condition number {cond:.2e} (above {MAX_CONDITION:.0e}): the data only see a combination of {}; fit fewer of them or measure poses that separate them",
+            "condition number {cond:.2e} (above {MAX_CONDITION:.0e}): the data cannot see the combination {} of these parameters (in units of each one's own sensitivity); fit fewer of them (tie left/right points with `*`) or measure poses that separate them",
             mixed.join(", ")
         )));
     }
@@ -346,6 +350,29 @@ pub fn fit(
             }
         })
         .collect();
+    let loose: Vec<String> = parameters
+        .iter()
+        .filter(|p| {
+            p.sigma
+                .is_some_and(|s| s > 0.5 * (p.bounds[1] - p.bounds[0]))
+        })
+        .map(|p| {
+            format!(
+                "{} (1 sigma {:.3e} {} exceeds half its plausible range [{:.4}, {:.4}])",
+                p.name,
+                p.sigma.unwrap_or(f64::NAN),
+                p.unit,
+                p.bounds[0],
+                p.bounds[1]
+            )
+        })
+        .collect();
+    if !loose.is_empty() {
+        return Err(FitError::NotIdentifiable(format!(
+            "the measured poses do not constrain {}; fit fewer parameters or measure more",
+            loose.join("; ")
+        )));
+    }
     let mut correlations = Vec::new();
     if let Some(c) = &cov {
         for a in 0..n {
@@ -426,4 +453,46 @@ pub fn fit(
         stop: res.stop,
     };
     Ok((fitted_rig, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calibrate::params::resolve;
+    use crate::rig::reference_rig;
+
+    fn params() -> Vec<Parameter> {
+        let rig = reference_rig();
+        ["machine.drag_reel_offset", "bodies.bucket.points.arch.x"]
+            .iter()
+            .map(|n| resolve(&rig, n).expect("name"))
+            .collect()
+    }
+
+    #[test]
+    fn identifiability() {
+        let p = params();
+        let good = DMatrix::from_row_slice(3, 2, &[10.0, 1.0, 2.0, 30.0, 5.0, -4.0]);
+        assert!(check_identifiable(&good, &p).is_ok_and(|c| c < 10.0));
+        // A blind column: named, the other not.
+        let blind = DMatrix::from_row_slice(3, 2, &[10.0, 0.0, 2.0, 1e-9, 5.0, 0.0]);
+        let e = check_identifiable(&blind, &p)
+            .expect_err("blind")
+            .to_string();
+        assert!(e.contains("cannot see bodies.bucket.points.arch.x"), "{e}");
+        assert!(!e.contains("machine.drag_reel_offset ("), "{e}");
+        // Collinear columns: both named as a combination.
+        let col = DMatrix::from_row_slice(3, 2, &[10.0, 20.0, 2.0, 4.0 + 1e-6, 5.0, 10.0]);
+        let e = check_identifiable(&col, &p)
+            .expect_err("collinear")
+            .to_string();
+        assert!(
+            e.contains("condition number") && e.contains("combination"),
+            "{e}"
+        );
+        assert!(
+            e.contains("machine.drag_reel_offset") && e.contains("arch.x"),
+            "{e}"
+        );
+    }
 }

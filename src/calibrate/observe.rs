@@ -131,7 +131,7 @@ impl Evaluator {
             let cmd = command(p);
             cmd.validate(&rig.limits).map_err(|e| EvalError::Command {
                 line: p.line,
-                problem: format!("{e} (the rig's limits)"),
+                problem: e.to_string(),
             })?;
             let drive = Drive {
                 hoist_free_m: p.hoist_m - sys.hoist_reel_offset_m,
