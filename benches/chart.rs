@@ -31,17 +31,20 @@ fn chart(pool: &rayon::ThreadPool, rig: &RigSpec, preset: &ArtificialPreset) -> 
         .expect("the chart runs")
 }
 
-/// Median wall time (s) of `f` over `n` runs.
-fn median(n: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..n)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
+/// Runs of each pool size in the summary.
+const RUNS: usize = 21;
+
+/// Wall time of `f` (s).
+fn time(f: impl FnOnce()) -> f64 {
+    let s = Instant::now();
+    f();
+    s.elapsed().as_secs_f64()
+}
+
+/// Median of `t`.
+fn median(mut t: Vec<f64>) -> f64 {
     t.sort_by(|a, b| a.total_cmp(b));
-    t[n / 2]
+    t[t.len() / 2]
 }
 
 fn bench(c: &mut Criterion) {
@@ -68,12 +71,17 @@ fn bench(c: &mut Criterion) {
 
     let sample = chart(&pools[0].1, &rig, &preset);
     let count = |s: Status| sample.points().filter(|p| p.status == s).count();
-    let t1 = median(11, || {
-        black_box(chart(&pools[0].1, &rig, &preset));
-    });
-    let t2 = median(11, || {
-        black_box(chart(&pools[1].1, &rig, &preset));
-    });
+    // Alternate the two pool sizes so that load from other work hits both alike.
+    let (mut t1, mut t2) = (Vec::new(), Vec::new());
+    for _ in 0..RUNS {
+        t1.push(time(|| {
+            black_box(chart(&pools[0].1, &rig, &preset));
+        }));
+        t2.push(time(|| {
+            black_box(chart(&pools[1].1, &rig, &preset));
+        }));
+    }
+    let (t1, t2) = (median(t1), median(t2));
     println!(
         "summary: three-cycle chart ({} points: {} converged, {} unreachable, {} not converged)",
         sample.points().count(),
@@ -82,7 +90,7 @@ fn bench(c: &mut Criterion) {
         count(Status::NotConverged)
     );
     println!(
-        "summary: median of 11 runs: 1 thread {:.1} ms, 2 threads {:.1} ms, ratio 1/2 threads {:.2}",
+        "summary: median of {RUNS} alternating runs: 1 thread {:.1} ms, 2 threads {:.1} ms, ratio 1/2 threads {:.2}",
         t1 * 1e3,
         t2 * 1e3,
         t1 / t2

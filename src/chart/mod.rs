@@ -22,10 +22,12 @@
 //! println!("{} cycles", chart.cycles.len());
 //! ```
 
+pub mod compare;
 pub mod lengths;
 pub mod point;
 pub mod sweep;
 
+pub use compare::{compare, Comparison, CycleAgreement, Difference, Unmatched};
 pub use lengths::{Lengths, LengthsError, MAX_POINTS};
 pub use point::{ChartPoint, SegmentPoint, Status};
 pub use sweep::{

@@ -13,8 +13,12 @@ use super::settle::Method as CliMethod;
 use super::units::{parse_angle, parse_lengths, FT};
 use super::Failure;
 use clap::Args;
-use dragline::chart::{run as run_chart, Chart, ChartPoint, ChartSpec, Lengths, Method, Status};
+use dragline::chart::{
+    compare, run as run_chart, Chart, ChartPoint, ChartSpec, Comparison, Lengths, Method, Status,
+};
 use dragline::measured::columns;
+use dragline::measured::MeasuredPose;
+use dragline::plot::chart::MeasuredMark;
 use dragline::plot::chart::{CarryFigure, PoseFigure, TensionFigure};
 use dragline::plot::save;
 use serde::Serialize;
@@ -51,6 +55,11 @@ pub struct ChartArgs {
     /// `dynamic`: the paper's damped RK4 settle at every point (seconds each).
     #[arg(long, value_enum, default_value_t = CliMethod::Static)]
     pub method: CliMethod,
+    /// Measured poses to draw over the chart and compare with it (CSV: `hoist_m`, `drag_m`,
+    /// optional `azimuth_rad`, any of `bucket_cg_x_m`, `bucket_cg_y_m`, `bucket_cg_z_m`,
+    /// `carry_angle_deg`; cells may carry units, `31ft`, `-65deg`).
+    #[arg(long, value_name = "FILE.csv")]
+    pub measured: Option<PathBuf>,
 }
 
 /// The JSON document (`chart.json`).
@@ -63,6 +72,8 @@ struct ChartOutput<'a> {
     hoist_m: &'a [f64],
     drag_m: &'a [f64],
     counts: Counts,
+    /// Against `--measured`, if given.
+    comparison: Option<&'a Comparison>,
     #[serde(flatten)]
     chart: &'a Chart,
 }
@@ -257,6 +268,12 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
     let hoist = expand("hoist", &a.hoist)?;
     let drag = expand("drag", &a.drag)?;
     let n_threads = threads(a)?;
+    let measured = match &a.measured {
+        Some(p) => {
+            dragline::measured::read(p).map_err(|e| Failure::input(format!("--measured: {e}")))?
+        }
+        None => Vec::new(),
+    };
     let spec = ChartSpec {
         hoist_m: hoist.clone(),
         drag_m: drag.clone(),
@@ -295,6 +312,11 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
     let wall = t0.elapsed().as_secs_f64();
     progress.finish();
     let total = counts(chart.points());
+    let comparison = a.measured.is_some().then(|| compare(&chart, &measured));
+    let marks = comparison
+        .as_ref()
+        .map(|c| marks(&chart, &measured, c))
+        .unwrap_or_default();
     let csv_path = a.out.join("chart.csv");
     write(&csv_path, &csv(&chart))?;
     let doc = ChartOutput {
@@ -305,14 +327,18 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         hoist_m: &hoist,
         drag_m: &drag,
         counts: total,
+        comparison: comparison.as_ref(),
         chart: &chart,
     };
     let json = serde_json::to_string_pretty(&doc).map_err(|e| Failure::other(e.to_string()))?;
     let json_path = a.out.join("chart.json");
     write(&json_path, &json)?;
     let mut files = vec![csv_path, json_path];
-    files.extend(pictures(&chart, &a.out)?);
+    files.extend(pictures(&chart, &marks, &a.out)?);
     print_summary(&chart, wall);
+    if let Some(c) = &comparison {
+        print_comparison(c);
+    }
     println!("written:");
     for f in &files {
         println!("  {}", f.display());
@@ -327,12 +353,12 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
 }
 
 /// Draw the three pictures, SVG and PNG each.
-fn pictures(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, Failure> {
+fn pictures(chart: &Chart, marks: &[MeasuredMark], out: &Path) -> Result<Vec<PathBuf>, Failure> {
     let fail = |e: dragline::plot::PlotError| Failure::other(format!("drawing: {e}"));
     let mut files = save(
         &PoseFigure {
             chart,
-            measured: &[],
+            measured: marks,
             title: "Static pose chart: bucket CG in the vertical boom plane".into(),
         },
         &out.join("chart-pose"),
@@ -342,7 +368,7 @@ fn pictures(chart: &Chart, out: &Path) -> Result<Vec<PathBuf>, Failure> {
         save(
             &CarryFigure {
                 chart,
-                measured: &[],
+                measured: marks,
                 title: "Bucket carry angle against drag rope length".into(),
             },
             &out.join("chart-carry-angle"),
@@ -415,4 +441,52 @@ fn print_summary(chart: &Chart, wall_s: f64) {
         n.points, n.converged, n.unreachable, n.not_converged
     );
     println!("{s}");
+}
+
+/// The measured rows that were compared, as marks on the pictures.
+fn marks(chart: &Chart, measured: &[MeasuredPose], c: &Comparison) -> Vec<MeasuredMark> {
+    let a = chart.azimuth_rad;
+    c.differences
+        .iter()
+        .filter_map(|d| {
+            let m = measured.iter().find(|m| m.line == d.line)?;
+            Some(MeasuredMark {
+                cycle: d.cycle,
+                drag_m: m.drag_m,
+                cg_r_m: m
+                    .cg_x_m
+                    .map(|x| x * a.cos() + m.cg_y_m.unwrap_or(0.0) * a.sin()),
+                cg_z_m: m.cg_z_m,
+                carry_deg: m.carry_angle_rad.map(f64::to_degrees),
+            })
+        })
+        .collect()
+}
+
+/// The largest differences per cycle, as the paper states its agreement.
+fn print_comparison(c: &Comparison) {
+    println!("measured against predicted (largest difference per cycle):");
+    println!(
+        "{:>10} {:>7} {:>9} {:>22} {:>20}",
+        "hoist (m)", "(ft)", "measured", "position (m)   (in)", "carry angle (deg)"
+    );
+    for cy in &c.cycles {
+        let pos = cy
+            .max_position_m
+            .map_or("-".to_string(), |p| format!("{p:.4} {:>6.2}", p / 0.0254));
+        let ang = cy
+            .max_carry_deg
+            .map_or("-".to_string(), |d| format!("{d:+.2}"));
+        println!(
+            "{:>10.5} {:>7.2} {:>9} {:>22} {:>20}",
+            cy.hoist_m,
+            cy.hoist_m / FT,
+            cy.points,
+            pos,
+            ang
+        );
+    }
+    for u in &c.unmatched {
+        println!("  not compared: line {}: {}", u.line, u.reason);
+    }
 }
