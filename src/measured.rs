@@ -14,7 +14,8 @@
 //! | `sigma_angle_deg` | deg, per-row 1-sigma noise of the carry angle | no |
 //!
 //! An empty optional cell means "not measured on this row"; every row needs at least one
-//! observable. Blank lines and lines starting with `#` are skipped; cells may be quoted
+//! observable. If the file has a `status` column (a chart CSV), only rows whose status is
+//! `converged` are read: a chart's `unreachable` or `not_converged` points are no measurements. Blank lines and lines starting with `#` are skipped; cells may be quoted
 //! (RFC 4180). Angles are stored in radians, lengths in metres.
 
 use crate::units::{parse_angle, parse_angle_deg, parse_length};
@@ -32,6 +33,8 @@ pub mod columns {
     pub const CARRY: &str = "carry_angle_deg";
     pub const SIGMA_POSITION: &str = "sigma_position_m";
     pub const SIGMA_ANGLE: &str = "sigma_angle_deg";
+    /// A chart's per-point status; rows other than `converged` are skipped.
+    pub const STATUS: &str = "status";
     /// The columns that carry a measurement (at least one must be present).
     pub const OBSERVABLES: [&str; 4] = [CG_X, CG_Y, CG_Z, CARRY];
 }
@@ -130,6 +133,7 @@ struct Header {
     carry: Option<usize>,
     sigma_pos: Option<usize>,
     sigma_ang: Option<usize>,
+    status: Option<usize>,
     width: usize,
 }
 
@@ -169,6 +173,9 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<MeasuredPose>, MeasuredError>
                 ),
             ));
         }
+        if header.status.is_some_and(|i| cells[i] != "converged") {
+            continue;
+        }
         let pose = parse_row(&header, &names, &cells, line)
             .map_err(|(c, p)| err(Some(line), Some(&c), p))?;
         if pose.observable_count() == 0 {
@@ -187,7 +194,7 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<MeasuredPose>, MeasuredError>
         return Err(err(
             None,
             None,
-            "the file has a header but no data rows: add one row per measured pose".into(),
+            "the file has a header but no data rows (or, with a `status` column, none `converged`): add one row per measured pose".into(),
         ));
     }
     Ok(poses)
@@ -233,6 +240,7 @@ fn find_columns(names: &[String]) -> Result<Header, (Option<&'static str>, Strin
         carry,
         sigma_pos: at(columns::SIGMA_POSITION),
         sigma_ang: at(columns::SIGMA_ANGLE),
+        status: at(columns::STATUS),
         width: names.len(),
     })
 }
@@ -412,6 +420,19 @@ mod tests {
         assert!(e.problem.contains("positive"));
         let e = parse("hoist_m,drag_m,carry_angle_deg\n8,\"4,-3\n", "q.csv").expect_err("q");
         assert!(e.problem.contains("quoted"));
+    }
+
+    #[test]
+    fn chart_status_column() {
+        let text = "hoist_m,drag_m,status,carry_angle_deg\n8,4,converged,-50\n8,4.5,unreachable,-84\n8,3,converged,-3\n";
+        let p = parse(text, "chart.csv").expect("parses");
+        assert_eq!(p.iter().map(|x| x.line).collect::<Vec<_>>(), vec![2, 4]);
+        let e = parse(
+            "hoist_m,drag_m,status,carry_angle_deg\n8,4,unreachable,-84\n",
+            "c.csv",
+        )
+        .expect_err("nothing converged");
+        assert!(e.problem.contains("no data rows"));
     }
 
     #[test]
