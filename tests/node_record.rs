@@ -719,3 +719,60 @@ fn record_false_writes_no_file() {
     assert_eq!(node.count_stderr("recording to"), 0);
     assert_eq!(node.count_stderr("bag finished"), 0);
 }
+
+/// The two command topics the Cyclone peer does not use (`boom_azimuth_cmd`, `command`), from a
+/// ros2-client peer: both reach the bag, `command`'s publish time is its header stamp.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn azimuth_and_full_commands_are_recorded_as_sent() {
+    use dragline::node::msgs::{Command as CommandMsg, EquilibriumState, Float64, Header, Time};
+    if !preflight("node_record", false) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 66;
+    let dir = tmpdir();
+    let bag_param = format!("bag_directory:={}", dir.path().display());
+    let mut node = tokio::task::block_in_place(|| start_node(domain, &["-p", &bag_param]));
+    let mut peer = Peer::new(domain, "record_commands");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let azimuth = peer.publisher::<Float64>("/dragline/boom_azimuth_cmd");
+    let full = peer.publisher::<CommandMsg>("/dragline/command");
+    let t = Duration::from_secs(60);
+    peer.publish_matched(&azimuth, Float64 { data: 0.0 }, t)
+        .await;
+    let stamp = Time::from_nanos(unix_ns() as i64);
+    let cmd = CommandMsg {
+        header: Header {
+            stamp,
+            frame_id: String::new(),
+        },
+        hoist_length: ft(PAPER_HOIST_FT),
+        drag_length: ft(14.6),
+        boom_azimuth: 0.0,
+    };
+    peer.publish_matched(&full, cmd.clone(), t).await;
+    let answer = wait_for(&state, t, |s| {
+        s.report.converged && (s.command.drag_length - ft(14.6)).abs() < 1e-12
+    })
+    .await;
+    assert!(answer.is_some(), "no converged answer to the full command");
+    tokio::task::block_in_place(|| stop_with_sigterm(&mut node));
+
+    let bag = read_bag(&bag_files(dir.path()), false);
+    let topics = by_topic(&bag);
+    let az = &topics["/dragline/boom_azimuth_cmd"];
+    assert_eq!(az.len(), 1, "publish_matched sends once after matching");
+    assert_eq!(az[0]["value"], serde_json::json!({"data": 0.0}));
+    let recorded = &topics["/dragline/command"];
+    assert_eq!(recorded.len(), 1);
+    let v = &recorded[0]["value"];
+    assert_eq!(f64_of(&v["hoist_length"]), cmd.hoist_length);
+    assert_eq!(f64_of(&v["drag_length"]), cmd.drag_length);
+    assert_eq!(f64_of(&v["boom_azimuth"]), 0.0);
+    assert_eq!(stamp_ns(&v["header"]["stamp"]), stamp.to_nanos() as u64);
+    assert_eq!(
+        recorded[0]["publish_time"].as_u64(),
+        Some(stamp.to_nanos() as u64),
+        "publish time = the command's header stamp"
+    );
+}
