@@ -322,3 +322,93 @@ fn publish_plays_the_recorded_outputs_at_recorded_timing_scaled_by_the_rate() {
         assert_eq!(g[1].as_str(), Some(bits(t.1).as_str()), "{}", t.0);
     }
 }
+
+/// `dragline replay BAG --json`, parsed.
+fn replay_json(bag: &Path) -> (Option<i32>, Value) {
+    let out = Process::new(env!("CARGO_BIN_EXE_dragline"))
+        .arg("replay")
+        .arg(bag)
+        .arg("--json")
+        .output()
+        .expect("run dragline replay");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "no JSON ({e}): {}\n{stderr}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    });
+    (out.status.code(), j)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_burst_the_node_coalesced_replays_by_the_same_latest_wins_rule() {
+    use dragline::node::msgs::Command as CommandMsg;
+    if !preflight("node_replay", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 75;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag_param = format!("bag_directory:={}", dir.path().display());
+    let mut node = NodeProcess::start(domain, &["node", "--ros-args", "-p", &bag_param]);
+    let mut peer = Peer::new(domain, "replay_burster");
+    let t = Duration::from_secs(60);
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    wait_for(&state, t, |s| s.report.converged)
+        .await
+        .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
+    let command = peer.publisher::<CommandMsg>("/dragline/command");
+    let cmd = |drag: f64| CommandMsg {
+        hoist_length: ft(PAPER_HOIST_FT),
+        drag_length: drag,
+        boom_azimuth: 0.0,
+        ..Default::default()
+    };
+    let last = ft(14.1);
+    peer.publish_matched(&command, cmd(4.40), t).await;
+    // 100 commands in 0.5 s, each superseding the last mid-settle, ending at 14.1 ft.
+    for i in 1..100u32 {
+        let d = if i == 99 {
+            last
+        } else {
+            4.40 + 0.1 * (f64::from(i) * 0.37).sin()
+        };
+        publish(&command, cmd(d)).await;
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    let answer = wait_for(&state, t, |s| (s.command.drag_length - last).abs() < 1e-12)
+        .await
+        .unwrap_or_else(|| panic!("no answer to the last command:\n{}", node.stderr_text()));
+    assert!(answer.report.converged, "{}", answer.report.message);
+    node.signal("TERM");
+    let status = node
+        .wait_exit(Duration::from_secs(10))
+        .expect("exit after SIGTERM");
+    assert!(status.success(), "{status:?}:\n{}", node.stderr_text());
+
+    let bags = bags_in(dir.path());
+    assert_eq!(bags.len(), 1, "{bags:?}");
+    let (code, j) = replay_json(&bags[0]);
+    assert_eq!(code, Some(0), "{j:#}");
+    let c = &j["commands"];
+    println!("burst: {c}");
+    assert_eq!(c["messages"], 100, "every command is in the bag");
+    let answers = c["answers"].as_u64().unwrap_or(0);
+    let superseded = c["superseded"].as_u64().unwrap_or(0);
+    // Every command is either answered or superseded; the node answered few of them.
+    assert_eq!(superseded + answers - 1, 100, "{c}");
+    assert!(superseded >= 90, "{c}");
+    for s in j["run"]["settles"].as_array().expect("settles") {
+        let k = &s["comparison"];
+        println!(
+            "drag {} m: verdict {}, deviations {} m, {} deg, {} rel",
+            s["step"]["command"]["drag_length_m"],
+            s["verdict"],
+            k["max_position_m"],
+            k["max_carry_angle_deg"],
+            k["max_tension_rel"]
+        );
+        assert_eq!(s["verdict"], "match");
+    }
+}
