@@ -573,16 +573,15 @@ fn sigkill_leaves_a_bag_readable_up_to_the_last_second() {
     );
 }
 
-#[test]
-fn files_roll_over_by_duration_without_losing_a_message() {
-    if !preflight("node_record", true) || !mcap_python_available("node_record") {
-        return;
-    }
-    let _serial = serial();
-    let domain = 63;
+/// A run of the node with roll-over `limit` (`max_bag_...:=...`) while the peer drives two
+/// steps: at least 4 files `_0`, `_1`, ... of one stem, each finished with its summary and
+/// metadata, not overlapping in time, sequences continuous across them, and nothing the peer
+/// sent or got missing. Returns the directory (deleted when dropped), the files and the
+/// checker's JSON.
+fn roll_over_run(domain: u16, limit: &str) -> (tempfile::TempDir, Vec<PathBuf>, Value) {
     let dir = tmpdir();
     let bag_param = format!("bag_directory:={}", dir.path().display());
-    let mut node = start_node(domain, &["-p", &bag_param, "-p", "max_bag_duration:=1.5"]);
+    let mut node = start_node(domain, &["-p", &bag_param, "-p", limit]);
     let mut peer = run_peer(domain, &manoeuvre_args(&[15.1, 14.6], None));
     let code = peer.finish(Duration::from_secs(120));
     assert_eq!(code, Some(0), "peer failed");
@@ -601,7 +600,7 @@ fn files_roll_over_by_duration_without_losing_a_message() {
         })
         .collect();
     assert_eq!(stems.len(), 1, "one run, one stem: {stems:?}");
-    // Every file finished with its summary, its metadata, and spans less than 1.5 s.
+    // Every file finished with its summary and its metadata.
     let bag = read_bag(&files, false);
     let mut previous_end = 0;
     for f in bag["files"].as_array().expect("files") {
@@ -642,6 +641,43 @@ fn files_roll_over_by_duration_without_losing_a_message() {
         let sent: Vec<&Value> = sent.iter().map(|(_, v)| v).collect();
         let recorded: Vec<&Value> = topics[topic].iter().map(|m| &m["value"]).collect();
         assert_eq!(recorded, sent, "{topic}");
+    }
+    (dir, files, bag)
+}
+
+#[test]
+fn files_roll_over_by_duration_without_losing_a_message() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let (_dir, _, bag) = roll_over_run(63, "max_bag_duration:=1.5");
+    for f in bag["files"].as_array().expect("files") {
+        let s = &f["statistics"];
+        let span = s["message_end_time"].as_u64().unwrap_or(0)
+            - s["message_start_time"].as_u64().unwrap_or(0);
+        assert!(
+            span < 1_500_000_000,
+            "{} spans {} ms",
+            f["path"],
+            span / 1_000_000
+        );
+    }
+}
+
+#[test]
+fn files_roll_over_by_size_without_losing_a_message() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let limit: u64 = 16 * 1024;
+    let (_dir, files, _) = roll_over_run(67, &format!("max_bag_size:={limit}"));
+    // A file ends at the first chunk boundary past the limit: every one but the last is at
+    // least that big.
+    for f in &files[..files.len() - 1] {
+        let size = std::fs::metadata(f).map(|m| m.len()).unwrap_or(0);
+        assert!(size >= limit, "{} is {size} bytes", f.display());
     }
 }
 
