@@ -1,0 +1,66 @@
+//! The chart sweep (`dragline::chart::run`) on the paper's three cycles: the default rest check
+//! (one RK4 step on the solved state) gives the same statuses and poses as the rig's full 0.1 s
+//! hold that `settle --method static` runs; one thread and two give identical charts (each cycle
+//! is its own warm-started sequence, whatever the pool).
+
+use dragline::chart::{run, Chart, ChartSpec, Method, Status, STATIC_REST_HOLD_S};
+use dragline::rig::reference_rig;
+use dragline::settle::find_preset;
+
+const FT: f64 = 0.3048;
+/// Agreement of the two rest checks: the hold moves a state at rest by round-off only.
+const SAME_POSITION_M: f64 = 1e-9;
+const SAME_ANGLE_DEG: f64 = 1e-7;
+
+fn three_cycles(rest_hold_s: Option<f64>, threads: usize) -> Chart {
+    let rig = reference_rig();
+    let preset = find_preset(&rig, None).expect("preset");
+    let spec = ChartSpec {
+        hoist_m: [31.0, 28.8, 26.9].iter().map(|f| f * FT).collect(),
+        drag_m: (0..=16).map(|k| (11.0 + 0.25 * k as f64) * FT).collect(),
+        azimuth_rad: 0.0,
+        payload: None,
+        method: Method::Static,
+        rest_hold_s,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    pool.install(|| run(&rig, &preset, &spec, &|_| {}))
+        .expect("chart")
+}
+
+#[test]
+fn one_step_rest_check_agrees_with_the_full_hold() {
+    let quick = three_cycles(None, 2);
+    let held = three_cycles(Some(0.1), 2);
+    assert_eq!(quick.rest_hold_s, STATIC_REST_HOLD_S);
+    assert_eq!(held.rest_hold_s, 0.1);
+    let mut worst = (0.0f64, 0.0f64);
+    for (a, b) in quick.points().zip(held.points()) {
+        assert_eq!(a.status, b.status, "hoist {} drag {}", a.hoist_m, a.drag_m);
+        assert_eq!(a.steps, 1, "one RK4 step");
+        assert!(b.steps > 2000, "the 0.1 s hold: {} steps", b.steps);
+        let d = (0..3)
+            .map(|k| (a.bucket_cg_m[k] - b.bucket_cg_m[k]).abs())
+            .fold(0.0, f64::max);
+        let g = (a.carry_angle_deg - b.carry_angle_deg).abs();
+        worst = (worst.0.max(d), worst.1.max(g));
+    }
+    println!(
+        "one step vs 0.1 s hold: {:.2e} m, {:.2e} deg",
+        worst.0, worst.1
+    );
+    assert!(worst.0 < SAME_POSITION_M && worst.1 < SAME_ANGLE_DEG);
+    let statuses: Vec<Status> = quick.points().map(|p| p.status).collect();
+    assert_eq!(
+        statuses.iter().filter(|s| **s == Status::Converged).count(),
+        50
+    );
+}
+
+#[test]
+fn thread_count_does_not_change_the_chart() {
+    assert_eq!(three_cycles(None, 1), three_cycles(None, 2));
+}
