@@ -233,11 +233,15 @@ fn check_identifiable(j: &DMatrix<f64>, params: &[Parameter]) -> Result<f64, Fit
     let blind: Vec<String> = params
         .iter()
         .zip(&norms)
-        .filter(|(p, n)| *n * 0.5 * (p.bounds[1] - p.bounds[0]) < MIN_SENSITIVITY_SIGMA)
+        .filter(|(p, n)| *n * 0.5 * (p.plausible[1] - p.plausible[0]) < MIN_SENSITIVITY_SIGMA)
         .map(|(p, n)| {
             format!(
                 "{} (moving it across its plausible range [{:.4}, {:.4}] {} changes the weighted residuals by {:.2e} sigma to first order)",
-                p.name, p.bounds[0], p.bounds[1], p.unit, n * 0.5 * (p.bounds[1] - p.bounds[0])
+                p.name,
+                p.plausible[0],
+                p.plausible[1],
+                p.unit,
+                n * 0.5 * (p.plausible[1] - p.plausible[0])
             )
         })
         .collect();
@@ -350,20 +354,21 @@ pub fn fit(
             }
         })
         .collect();
-    let loose: Vec<String> = parameters
+    let loose: Vec<String> = params
         .iter()
-        .filter(|p| {
+        .zip(&parameters)
+        .filter(|(q, p)| {
             p.sigma
-                .is_some_and(|s| s > 0.5 * (p.bounds[1] - p.bounds[0]))
+                .is_some_and(|s| s > 0.5 * (q.plausible[1] - q.plausible[0]))
         })
-        .map(|p| {
+        .map(|(q, p)| {
             format!(
                 "{} (1 sigma {:.3e} {} exceeds half its plausible range [{:.4}, {:.4}])",
                 p.name,
                 p.sigma.unwrap_or(f64::NAN),
                 p.unit,
-                p.bounds[0],
-                p.bounds[1]
+                q.plausible[0],
+                q.plausible[1]
             )
         })
         .collect();
@@ -390,7 +395,7 @@ pub fn fit(
     }
     for p in parameters.iter().filter(|p| p.at_bound) {
         warnings.push(format!(
-            "{} ended on its plausibility bound [{:.4}, {:.4}] {}: its uncertainty is not meaningful, the data pull it further",
+            "{} ended on its bound [{:.4}, {:.4}] {}: its uncertainty is not meaningful, the data pull it further",
             p.name, p.bounds[0], p.bounds[1], p.unit
         ));
     }

@@ -20,5 +20,5 @@ pub mod settled;
 
 pub use fit::{fit, FitError, FitOptions, FitReport, Fitted, PointResidual, Rms};
 pub use observe::{Evaluator, Noise, Prediction};
-pub use params::{resolve, ParamError, Parameter};
+pub use params::{resolve, resolve_spec, ParamError, Parameter};
 pub use settled::{largest_difference, settle_all, settled_rms, Settled};

@@ -61,8 +61,11 @@ pub struct Parameter {
     pub target: Target,
     /// `m` or `kg`.
     pub unit: &'static str,
-    /// Plausible range `[lo, hi]` in `unit`.
+    /// Bounds of the fit `[lo, hi]` in `unit`: the plausible range below, or the user's own.
     pub bounds: [f64; 2],
+    /// Plausible range of this kind of parameter around its starting value (`unit`), the
+    /// scale of the identifiability checks whatever the bounds.
+    pub plausible: [f64; 2],
     /// Finite-difference step in `unit`.
     pub step: f64,
 }
@@ -209,8 +212,53 @@ fn with_bounds(rig: &RigSpec, name: &str, target: Target) -> Parameter {
         target,
         unit,
         bounds,
+        plausible: bounds,
         step,
     }
+}
+
+/// Resolve a `--fit` entry: a name, optionally with its own bounds, `NAME=LO:HI` (in the
+/// parameter's unit; lengths may carry `ft`/`m`), which must hold the starting value.
+pub fn resolve_spec(rig: &RigSpec, spec: &str) -> Result<Parameter, ParamError> {
+    let Some((name, range)) = spec.split_once('=') else {
+        return resolve(rig, spec.trim());
+    };
+    let mut p = resolve(rig, name.trim())?;
+    let bad = |problem: String| ParamError {
+        name: spec.to_string(),
+        problem,
+    };
+    let parse = |t: &str| -> Result<f64, ParamError> {
+        let v = if p.unit == "m" {
+            crate::units::parse_length(t)
+        } else {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{t}` is not a number of {}", p.unit))
+        }
+        .map_err(bad)?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(bad(format!("bound `{t}` is not finite")))
+        }
+    };
+    let (lo, hi) = range.split_once(':').ok_or_else(|| {
+        bad(format!(
+            "bounds `{range}`: write LO:HI, e.g. `{}=0.1:0.3`",
+            p.name
+        ))
+    })?;
+    let (lo, hi) = (parse(lo)?, parse(hi)?);
+    let v = get(rig, &p.target);
+    if !(lo < hi && lo <= v && v <= hi) {
+        return Err(bad(format!(
+            "bounds [{lo}, {hi}] {} must be increasing and hold the starting value {v}",
+            p.unit
+        )));
+    }
+    p.bounds = [lo, hi];
+    Ok(p)
 }
 
 /// The parameter's value in `rig`.
@@ -348,5 +396,26 @@ mod tests {
             }
         }
         assert!(resolve(&rig, "bodies.bucket.points.drag_hitch_*.x").is_ok());
+    }
+
+    #[test]
+    fn own_bounds() {
+        let rig = reference_rig();
+        let p = resolve_spec(&rig, "machine.hoist_reel_offset=22ft:23ft").expect("bounds");
+        assert!(
+            (p.bounds[0] - 22.0 * 0.3048).abs() < 1e-12 && (p.bounds[1] - 7.0104).abs() < 1e-12
+        );
+        let p = resolve_spec(&rig, "bodies.bucket.mass=5:6").expect("mass");
+        assert_eq!(p.bounds, [5.0, 6.0]);
+        for (spec, says) in [
+            ("machine.hoist_reel_offset=7:8", "hold the starting value"),
+            ("machine.hoist_reel_offset=7:6", "increasing"),
+            ("machine.hoist_reel_offset=6.8", "write LO:HI"),
+            ("machine.hoist_reel_offset=a:b", "is not a length"),
+            ("bodies.bucket.mass=5:six", "not a number of kg"),
+        ] {
+            let e = resolve_spec(&rig, spec).map(|_| ()).expect_err(spec);
+            assert!(e.problem.contains(says), "{spec}: {e}");
+        }
     }
 }

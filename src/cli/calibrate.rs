@@ -5,8 +5,8 @@ use super::units::{parse_length, FT};
 use super::Failure;
 use clap::Args;
 use dragline::calibrate::{
-    fit, largest_difference, resolve, settle_all, settled_rms, Evaluator, FitError, FitOptions,
-    FitReport, Noise, Parameter, Rms, Settled,
+    fit, largest_difference, resolve_spec, settle_all, settled_rms, Evaluator, FitError,
+    FitOptions, FitReport, Noise, Parameter, Rms, Settled,
 };
 use dragline::rig::REFERENCE_RIG_YAML;
 use dragline::units::parse_angle_deg;
@@ -28,7 +28,7 @@ pub struct CalibrateArgs {
     pub measured: PathBuf,
     /// Parameters to fit: dotted rig-file paths, comma separated, e.g.
     /// `bodies.bucket.points.arch.x,machine.drag_reel_offset` (`*` ties left/right points:
-    /// `bodies.bucket.points.drag_hitch_*.z`).
+    /// `bodies.bucket.points.drag_hitch_*.z`); `NAME=LO:HI` gives a parameter its own bounds.
     #[arg(
         long,
         value_name = "NAME,NAME,...",
@@ -93,7 +93,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
     let params: Vec<Parameter> = a
         .fit
         .iter()
-        .map(|n| resolve(&rig, n.trim()))
+        .map(|n| resolve_spec(&rig, n.trim()))
         .collect::<Result<_, _>>()
         .map_err(|e| Failure::input(e.to_string()))?;
     for (i, p) in params.iter().enumerate() {
