@@ -757,7 +757,8 @@ fn record_false_writes_no_file() {
 }
 
 /// The two command topics the Cyclone peer does not use (`boom_azimuth_cmd`, `command`), from a
-/// ros2-client peer: both reach the bag, `command`'s publish time is its header stamp.
+/// ros2-client peer: both reach the bag, `command`'s publish time is its header stamp. Then a
+/// `set_parameters` call: the metadata record is written again with the new value.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn azimuth_and_full_commands_are_recorded_as_sent() {
     use dragline::node::msgs::{Command as CommandMsg, EquilibriumState, Float64, Header, Time};
@@ -792,6 +793,38 @@ async fn azimuth_and_full_commands_are_recorded_as_sent() {
     })
     .await;
     assert!(answer.is_some(), "no converged answer to the full command");
+
+    use ros2_client::parameters::raw;
+    use ros2_client::rcl_interfaces::{SetParametersRequest, SetParametersResponse};
+    let set = peer
+        .node
+        .create_client::<SetParametersRequest, SetParametersResponse>(
+            ros2_client::ServiceMapping::Enhanced,
+            &ros2_client::Name::parse("/dragline/dragline_equilibrium/set_parameters")
+                .expect("name"),
+            &ros2_client::ServiceTypeName::new("rcl_interfaces", "SetParameters"),
+            dragline::node::interface::SERVICE_QOS.ros2_client(),
+            dragline::node::interface::SERVICE_QOS.ros2_client(),
+        )
+        .expect("set_parameters client");
+    tokio::time::timeout(t, set.wait_for_service(&peer.node))
+        .await
+        .expect("set_parameters service");
+    let reply = tokio::time::timeout(
+        t,
+        set.async_call_service(SetParametersRequest {
+            parameter: vec![raw::Parameter {
+                name: "reel_speed".into(),
+                value: ros2_client::ParameterValue::Double(0.2).into(),
+            }],
+        }),
+    )
+    .await
+    .expect("set_parameters answer")
+    .expect("set_parameters call");
+    assert!(reply.results[0].successful, "{:?}", reply.results[0]);
+    // The node looks at its parameters on its 100 ms timer.
+    tokio::time::sleep(Duration::from_millis(500)).await;
     tokio::task::block_in_place(|| stop_with_sigterm(&mut node));
 
     let bag = read_bag(&bag_files(dir.path()), false);
@@ -811,4 +844,21 @@ async fn azimuth_and_full_commands_are_recorded_as_sent() {
         Some(stamp.to_nanos() as u64),
         "publish time = the command's header stamp"
     );
+    let meta = bag["files"][0]["metadata"].as_array().expect("metadata");
+    let params: Vec<&str> = meta
+        .iter()
+        .filter(|m| m["name"] == "dragline")
+        .filter_map(|m| m["metadata"]["parameters"].as_str())
+        .collect();
+    assert_eq!(
+        params.len(),
+        2,
+        "startup and after set_parameters: {meta:?}"
+    );
+    assert!(
+        params[0].contains("    reel_speed: 0.1524\n"),
+        "{}",
+        params[0]
+    );
+    assert!(params[1].contains("    reel_speed: 0.2\n"), "{}", params[1]);
 }
