@@ -408,9 +408,12 @@ fn attach(answers: &mut [RecordedAnswer], extras: Vec<(u64, Extra)>, warnings: &
         .collect();
     let mut orphans = 0usize;
     for (t, extra) in extras {
-        let nearest = converged
-            .iter()
-            .copied()
+        // `converged` is in log-time order: the nearest is at the insertion point or before it.
+        let at = converged.partition_point(|&i| answers[i].log_time_ns < t);
+        let nearest = [at.checked_sub(1), Some(at)]
+            .into_iter()
+            .flatten()
+            .filter_map(|k| converged.get(k).copied())
             .min_by_key(|&i| answers[i].log_time_ns.abs_diff(t))
             .filter(|&i| answers[i].log_time_ns.abs_diff(t) <= GROUP_WINDOW_NS);
         let Some(i) = nearest else {

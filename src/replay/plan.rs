@@ -168,8 +168,10 @@ impl Plan {
         for (i, a) in answers.iter().enumerate() {
             let first_open = done.map_or(0, |d| d + 1);
             let arrived = |t: &PlannedTarget| t.log_time_ns.is_none_or(|l| l <= a.log_time_ns);
+            // Targets are in log-time order: stop at the first that arrived after the answer.
             let candidates: Vec<usize> = (first_open..targets.len())
-                .filter(|&k| arrived(&targets[k]) && same_lengths(&targets[k].command, &a.command))
+                .take_while(|&k| arrived(&targets[k]))
+                .filter(|&k| same_lengths(&targets[k].command, &a.command))
                 .collect();
             let chosen = candidates
                 .iter()
