@@ -346,13 +346,15 @@ fn one_altered_value_is_a_mismatch_with_exit_code_5() {
         String::from_utf8_lossy(&out.stderr).contains("1 of 2 recorded equilibria not reproduced")
     );
 
-    // A looser tolerance accepts it.
-    let (out, _) = replay(&[
-        bag.to_str().expect("utf-8"),
-        "--carry-tol",
-        "0.03",
-        "--json",
-    ]);
+    // The text summary names the quantity; a looser tolerance accepts it.
+    let (out, _) = replay(&[bag.to_str().expect("utf-8")]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{text}");
+    assert_eq!(out.status.code(), Some(5));
+    assert!(text.contains("MISMATCH"), "{text}");
+    assert!(text.contains("carry_angle: recorded"), "{text}");
+    assert!(text.contains("1 of 2 compared equilibria match"), "{text}");
+    let (out, _) = replay(&[bag.to_str().expect("utf-8"), "--carry-tol", "0.03"]);
     assert_eq!(out.status.code(), Some(0));
 }
 
