@@ -15,7 +15,7 @@
 # At the longest example drags (15.1, 14.6 ft) the drag chains carry less than their own weight:
 # the dump rope takes most of the drag pull there. Short drag at short hoist tight-lines.
 schema: dragline-rig/1
-name: seed-paper 1/16-scale dragline (Tables 1-3)
+name: seed-paper 1/16-scale dragline (Tables 1-3) (calibrated)
 units: {length: m, mass: kg, time: s, force: N, angle: rad}
 gravity: 9.80665            # m/s^2, acts along -z
 

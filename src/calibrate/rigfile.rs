@@ -71,6 +71,22 @@ fn rewrite(line: &str, edits: &[(Option<usize>, f64, &str)]) -> Option<String> {
     ))
 }
 
+/// The rig's `name:` line with ` (calibrated)` appended (a plain scalar only; once).
+fn renamed(line: &str) -> String {
+    let Some((head, rest)) = line.split_once(':') else {
+        return line.to_string();
+    };
+    let (value, comment) = match rest.split_once(" #") {
+        Some((v, c)) => (v.trim(), format!("   #{c}")),
+        None => (rest.trim(), String::new()),
+    };
+    let plain = !value.is_empty() && !value.starts_with(['"', '\'', '{', '[', '|', '>']);
+    if !plain || value.ends_with("(calibrated)") {
+        return line.to_string();
+    }
+    format!("{head}: {value} (calibrated){comment}")
+}
+
 /// The calibrated rig file text: `source_text` (the input rig's YAML) with every fitted value
 /// written in place, `header` lines prepended as comments. Checked by parsing it back and
 /// comparing with `fitted_rig`'s fitted values.
@@ -105,6 +121,9 @@ pub fn calibrated_text(
                 lines[i].trim()
             )
         })?;
+    }
+    if let Some(i) = find(&lines, &["name".to_string()]) {
+        lines[i] = renamed(&lines[i]);
     }
     let mut out: Vec<String> = header.iter().map(|h| format!("# {h}")).collect();
     out.extend(lines);
@@ -143,5 +162,14 @@ mod tests {
             Some("  hoist_reel_offset: 7.0000000   # fitted by dragline calibrate (m); before: 6.858  x")
         );
         assert_eq!(rewrite("  a: [1, 2]", &[(Some(0), 1.0, "m")]), None);
+        assert_eq!(
+            renamed("name: rig A  # c"),
+            "name: rig A (calibrated)   # c"
+        );
+        assert_eq!(
+            renamed("name: rig A (calibrated)"),
+            "name: rig A (calibrated)"
+        );
+        assert_eq!(renamed("name: \"quoted\""), "name: \"quoted\"");
     }
 }
