@@ -738,6 +738,96 @@ fn unwritable_bag_directory_is_reported_once_and_the_node_keeps_publishing() {
     assert!(!bags.exists());
 }
 
+/// A tmpfs of `size_bytes` mounted for the test (needs root), unmounted on drop.
+struct TinyTmpfs(PathBuf);
+
+impl TinyTmpfs {
+    fn mount(path: &Path, size_bytes: u64) -> Result<TinyTmpfs, String> {
+        std::fs::create_dir_all(path).map_err(|e| e.to_string())?;
+        let out = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size_bytes}"), "tmpfs"])
+            .arg(path)
+            .output()
+            .map_err(|e| format!("cannot run mount: {e}"))?;
+        if out.status.success() {
+            Ok(TinyTmpfs(path.to_path_buf()))
+        } else {
+            Err(String::from_utf8_lossy(&out.stderr).into_owned())
+        }
+    }
+}
+
+impl Drop for TinyTmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+#[test]
+fn a_full_disk_is_reported_once_and_the_node_keeps_publishing() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 68;
+    let dir = tmpdir();
+    let tiny = match TinyTmpfs::mount(&dir.path().join("tiny"), 96 * 1024) {
+        Ok(t) => t,
+        Err(reason) => {
+            let msg = format!("node_record: cannot mount a 96 KiB tmpfs (needs root): {reason}");
+            assert!(!in_ci(), "{msg}");
+            eprintln!("SKIPPED {msg}");
+            return;
+        }
+    };
+    let bags = tiny.0.join("bags");
+    let bag_param = format!("bag_directory:={}", bags.display());
+    let mut node = start_node(domain, &["-p", &bag_param]);
+    let mut peer = run_peer(domain, &manoeuvre_args(&[14.6, 14.1, 13.6, 14.1], None));
+    let code = peer.finish(Duration::from_secs(120));
+    assert_eq!(code, Some(0), "the node stopped answering");
+    assert_eq!(peer.values("step").len(), 4);
+    let rx = peer_lines(&peer, "rx");
+    let full: Vec<&Value> = rx["/rosout"]
+        .iter()
+        .map(|(_, v)| v)
+        .filter(|v| {
+            v["msg"]
+                .as_str()
+                .is_some_and(|m| m.contains("NOT recording"))
+        })
+        .collect();
+    assert_eq!(full.len(), 1, "{full:?}");
+    let text = full[0]["msg"].as_str().unwrap_or_default();
+    assert!(text.contains("disk full"), "{text}");
+    assert!(text.contains("free disk space"), "{text}");
+    let (_, last) = rx["/diagnostics"].last().expect("diagnostics");
+    let rec = last["status"]
+        .as_array()
+        .and_then(|s| {
+            s.iter()
+                .find(|st| st["name"] == "dragline_equilibrium: recorder")
+        })
+        .expect("recorder status");
+    assert_eq!(rec["level"], 2, "{rec}");
+    stop_with_sigterm(&mut node);
+    // What was flushed before the disk filled is readable.
+    let files = bag_files(&bags);
+    assert!(!files.is_empty());
+    let bag = read_bag(&files[..1], true);
+    let n = bag["files"][0]["messages"].as_array().map_or(0, Vec::len);
+    let sizes: Vec<u64> = files
+        .iter()
+        .map(|f| std::fs::metadata(f).map(|m| m.len()).unwrap_or(0))
+        .collect();
+    eprintln!("full disk: files {sizes:?} bytes");
+    assert!(n > 10, "{n} messages readable");
+    eprintln!(
+        "full disk: {} file(s), {n} messages readable in the first",
+        files.len()
+    );
+}
+
 #[test]
 fn record_false_writes_no_file() {
     if !preflight("node_record", true) {

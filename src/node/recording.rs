@@ -240,10 +240,10 @@ impl RecorderWatch {
         }
         match &s.state {
             RecorderState::Failed(err) => {
-                let text = err.to_string();
-                if self.failing.as_deref() != Some(text.as_str()) {
+                let key = problem_key(err);
+                if self.failing.as_deref() != Some(key.as_str()) {
                     logs.push((Log::ERROR, failure_line(err)));
-                    self.failing = Some(text);
+                    self.failing = Some(key);
                 }
             }
             RecorderState::Recording => {
@@ -294,6 +294,16 @@ impl RecorderWatch {
         let changed = level != self.level;
         self.level = level;
         Poll { logs, changed }
+    }
+}
+
+/// What makes two failures the same problem: a full disk is one whichever file it hit (each
+/// retry names the next file); anything else is its message.
+fn problem_key(err: &RecordError) -> String {
+    if err.is_disk_full() {
+        "disk full".into()
+    } else {
+        err.to_string()
     }
 }
 
@@ -411,6 +421,23 @@ mod tests {
         assert!(p.logs[0].1.contains("40 messages lost"), "{}", p.logs[0].1);
         // Still WARN: messages were lost.
         assert_eq!(status_diagnostic(&ok).0, DiagnosticStatus::WARN);
+    }
+
+    #[test]
+    fn a_full_disk_is_one_problem_whichever_file_it_hits() {
+        let mut w = RecorderWatch::default();
+        let t = Instant::now();
+        let full = |name: &str| {
+            RecorderState::Failed(Arc::new(RecordError::CreateFile {
+                path: PathBuf::from(name),
+                source: std::io::Error::from_raw_os_error(28),
+            }))
+        };
+        let lines: usize = ["bags/x_0.mcap", "bags/x_1.mcap", "bags/x_1.mcap"]
+            .iter()
+            .map(|f| w.poll(&status(full(f)), t).logs.len())
+            .sum();
+        assert_eq!(lines, 1);
     }
 
     #[test]
