@@ -43,6 +43,9 @@ pub struct Fitted {
     pub value: f64,
     /// 1-sigma uncertainty (same unit); `None` when there are no degrees of freedom to scale.
     pub sigma: Option<f64>,
+    /// The 1-sigma scaled by the square root of the reduced chi-square (the uncertainty the
+    /// scatter of the residuals implies); `None` without degrees of freedom.
+    pub sigma_scaled: Option<f64>,
     pub bounds: [f64; 2],
     pub at_bound: bool,
 }
@@ -333,7 +336,7 @@ pub fn fit(
         warnings
             .push("the weighted normal matrix is singular at the solution: no uncertainty".into());
     }
-    let sig = |k: usize| -> Option<f64> {
+    let sig = |k: usize, scale: Option<f64>| -> Option<f64> {
         let c = cov.as_ref()?;
         Some((c[(k, k)] * scale?).sqrt())
     };
@@ -348,7 +351,8 @@ pub fn fit(
                 unit: p.unit,
                 initial: p0[k],
                 value: v,
-                sigma: sig(k),
+                sigma: sig(k, scale),
+                sigma_scaled: sig(k, reduced),
                 bounds: p.bounds,
                 at_bound: v <= p.bounds[0] + tol || v >= p.bounds[1] - tol,
             }

@@ -269,16 +269,17 @@ fn print_human(rig: &str, measured: &str, r: &FitReport, noise: Noise, stated: b
         r.condition_end
     );
     println!(
-        "{:<44} {:>12} {:>12} {:>12}  unit  bounds",
-        "parameter", "initial", "fitted", "1 sigma"
+        "{:<44} {:>12} {:>12} {:>12} {:>12}  unit  bounds",
+        "parameter", "initial", "fitted", "1 sigma", "x sqrt(chi2r)"
     );
     for p in &r.parameters {
         println!(
-            "{:<44} {:12.6} {:12.6} {:>12}  {:<4}  [{:.4}, {:.4}]{}",
+            "{:<44} {:12.6} {:12.6} {:>12} {:>12}  {:<4}  [{:.4}, {:.4}]{}",
             p.name,
             p.initial,
             p.value,
             sigma_text(p.sigma),
+            sigma_text(p.sigma_scaled),
             p.unit,
             p.bounds[0],
             p.bounds[1],
