@@ -1,6 +1,7 @@
 //! The paper's three-cycle pose chart on the reference rig (`cargo bench --bench chart`):
 //! hoist 31, 28.8 and 26.9 ft; drag 11 to 15 ft by 0.25 ft (51 points), static method with the
-//! chart's default rest check, on rayon pools of 1 and 2 threads (this machine's cores).
+//! chart's default rest check (the rig's 0.1 s hold), on rayon pools of 1 and 2 threads (this
+//! machine's cores); and, for scale, the one-step rest check (`rest_hold_s: Some(0.0)`) on 1.
 //!
 //! Criterion reports the medians; the summary printed at the end repeats them with the ratio
 //! and the points' status counts.
@@ -14,25 +15,34 @@ use std::time::{Duration, Instant};
 
 const FT: f64 = 0.3048;
 
-fn spec() -> ChartSpec {
+fn spec(rest_hold_s: Option<f64>) -> ChartSpec {
     ChartSpec {
         hoist_m: [31.0, 28.8, 26.9].iter().map(|f| f * FT).collect(),
         drag_m: (0..=16).map(|k| (11.0 + 0.25 * k as f64) * FT).collect(),
         azimuth_rad: 0.0,
         payload: None,
         method: Method::Static,
-        rest_hold_s: None,
+        rest_hold_s,
     }
 }
 
 fn chart(pool: &rayon::ThreadPool, rig: &RigSpec, preset: &ArtificialPreset) -> Chart {
-    let s = spec();
+    chart_held(pool, rig, preset, None)
+}
+
+fn chart_held(
+    pool: &rayon::ThreadPool,
+    rig: &RigSpec,
+    preset: &ArtificialPreset,
+    rest_hold_s: Option<f64>,
+) -> Chart {
+    let s = spec(rest_hold_s);
     pool.install(|| run(rig, preset, &s, &|_| {}))
         .expect("the chart runs")
 }
 
 /// Runs of each pool size in the summary.
-const RUNS: usize = 21;
+const RUNS: usize = 11;
 
 /// Wall time of `f` (s).
 fn time(f: impl FnOnce()) -> f64 {
@@ -67,6 +77,10 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(chart(pool, &rig, &preset)))
         });
     }
+    g.bench_function(
+        "three cycles, 51 points, 1 thread(s), one-step rest check",
+        |b| b.iter(|| black_box(chart_held(&pools[0].1, &rig, &preset, Some(0.0)))),
+    );
     g.finish();
 
     let sample = chart(&pools[0].1, &rig, &preset);

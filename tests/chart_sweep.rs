@@ -1,9 +1,9 @@
 //! The chart sweep (`dragline::chart::run`) on the paper's three cycles: the default rest check
-//! (one RK4 step on the solved state) gives the same statuses and poses as the rig's full 0.1 s
-//! hold that `settle --method static` runs; one thread and two give identical charts (each cycle
+//! (the rig's full 0.1 s hold, what `settle --method static` runs) and the quick one (one RK4
+//! step on the solved state, `rest_hold_s: Some(0.0)`) give the same statuses and poses; one thread and two give identical charts (each cycle
 //! is its own warm-started sequence, whatever the pool).
 
-use dragline::chart::{run, Chart, ChartSpec, Method, Status, STATIC_REST_HOLD_S};
+use dragline::chart::{run, Chart, ChartSpec, Method, Status};
 use dragline::rig::reference_rig;
 use dragline::settle::find_preset;
 
@@ -33,10 +33,10 @@ fn three_cycles(rest_hold_s: Option<f64>, threads: usize) -> Chart {
 
 #[test]
 fn one_step_rest_check_agrees_with_the_full_hold() {
-    let quick = three_cycles(None, 2);
-    let held = three_cycles(Some(0.1), 2);
-    assert_eq!(quick.rest_hold_s, STATIC_REST_HOLD_S);
-    assert_eq!(held.rest_hold_s, 0.1);
+    let quick = three_cycles(Some(0.0), 2);
+    let held = three_cycles(None, 2);
+    assert_eq!(quick.rest_hold_s, 0.0);
+    assert_eq!(held.rest_hold_s, 0.1, "the rig's hold by default");
     let mut worst = (0.0f64, 0.0f64);
     for (a, b) in quick.points().zip(held.points()) {
         assert_eq!(a.status, b.status, "hoist {} drag {}", a.hoist_m, a.drag_m);

@@ -30,6 +30,4 @@ pub mod sweep;
 pub use compare::{compare, Comparison, CycleAgreement, Difference, Unmatched};
 pub use lengths::{Lengths, LengthsError, MAX_POINTS};
 pub use point::{ChartPoint, SegmentPoint, Status};
-pub use sweep::{
-    run, Chart, ChartError, ChartSpec, Cycle, MachinePoint, Method, STATIC_REST_HOLD_S,
-};
+pub use sweep::{run, Chart, ChartError, ChartSpec, Cycle, MachinePoint, Method};

@@ -40,17 +40,13 @@ pub struct ChartSpec {
     /// Payload in the bucket; `None`: the rig file's.
     pub payload: Option<Payload>,
     pub method: Method,
-    /// How long the rest check must hold (s); `None`: `STATIC_REST_HOLD_S` for the static
-    /// method, the rig's `settle.rest_hold_s` for the dynamic one.
+    /// How long the rest check must hold (s); `None`: the rig's `settle.rest_hold_s` (the
+    /// rest criterion's 0.1 s by default), for either method. `Some(0.0)` checks one RK4 step:
+    /// about ten times faster with the static method, whose solved state has zero velocities and
+    /// a residual near 1e-10 of the rig weight, but it no longer catches an equilibrium that
+    /// drifts away (an unstable one) within the hold.
     pub rest_hold_s: Option<f64>,
 }
-
-/// The static method's rest check by default: one RK4 step of the dynamic model, with its own
-/// forces, on the solved state (hold 0 s). The solved state has zero velocities and a residual
-/// of about 1e-10 of the rig weight against the rest bound of 1e-6, so holding it longer adds
-/// no check but 2,500 steps a point: the rig's 0.1 s hold (what `settle --method static` runs)
-/// passed at every point of the paper's three cycles with the same poses, at ten times the cost.
-pub const STATIC_REST_HOLD_S: f64 = 0.0;
 
 /// A machine point (boom point, fairlead) at the chart's azimuth (world, m).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -192,11 +188,7 @@ pub fn run(
     done: &(dyn Fn(&ChartPoint) + Sync),
 ) -> Result<Chart, ChartError> {
     validate(rig, spec)?;
-    let hold = match (spec.rest_hold_s, spec.method) {
-        (Some(h), _) => h,
-        (None, Method::Static) => STATIC_REST_HOLD_S,
-        (None, Method::Dynamic) => rig.settle.rest_hold_s,
-    };
+    let hold = spec.rest_hold_s.unwrap_or(rig.settle.rest_hold_s);
     let mut rig = rig.clone();
     rig.settle.rest_hold_s = hold;
     let rig = &rig;
