@@ -118,15 +118,20 @@ impl NodeProcess {
         NodeProcess::start_program(env!("CARGO_BIN_EXE_dragline"), domain, args, &[])
     }
 
-    /// `program ARGS...` (a script that runs the node) with `ROS_DOMAIN_ID=domain` and `env`.
+    /// `program ARGS...` (a script that runs the node) with `ROS_DOMAIN_ID=domain` and `env`,
+    /// in `target/tmp/node-cwd` (so default-path bags land there, not in the checkout).
     pub fn start_program(
         program: &str,
         domain: u16,
         args: &[&str],
         env: &[(&str, &str)],
     ) -> NodeProcess {
+        // The node records to `./bags/` by default: run it where those bags stay in target/.
+        let cwd = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("node-cwd");
+        std::fs::create_dir_all(&cwd).expect("create the node's working directory");
         let mut child = Command::new(program)
             .args(args)
+            .current_dir(&cwd)
             .envs(env.iter().copied())
             .env("ROS_DOMAIN_ID", domain.to_string())
             .env_remove("RUST_LOG")
