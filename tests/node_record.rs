@@ -828,6 +828,41 @@ fn a_full_disk_is_reported_once_and_the_node_keeps_publishing() {
     );
 }
 
+/// SIGINT (Ctrl-C, what `ros2 launch` sends first) finishes the bag as SIGTERM does: exit 0 and
+/// a file that the reader which needs the summary section reads, with the startup settle's state.
+#[test]
+fn sigint_finishes_the_bag_with_its_summary() {
+    if !preflight("node_record", true) || !mcap_python_available("node_record") {
+        return;
+    }
+    let _serial = serial();
+    let domain = 67;
+    let dir = tmpdir();
+    let bag_param = format!("bag_directory:={}", dir.path().display());
+    let mut node = start_node(domain, &["-p", &bag_param]);
+    std::thread::sleep(Duration::from_millis(1500));
+    node.signal("INT");
+    let status = node
+        .wait_exit(Duration::from_secs(10))
+        .expect("exit after SIGINT");
+    assert!(status.success(), "{status:?}:\n{}", node.stderr_text());
+    assert_eq!(
+        node.count_stderr("bag finished"),
+        1,
+        "{}",
+        node.stderr_text()
+    );
+    let files = bag_files(dir.path());
+    assert_eq!(files.len(), 1, "{files:?}");
+    // Not the recovering reader: this one fails on a file without its summary.
+    let bag = read_bag(&files, false);
+    let topics = by_topic(&bag);
+    let states = topics.get("/dragline/state").map_or(0, Vec::len);
+    assert!(states >= 1, "no state in {:?}", topics.keys());
+    assert!(topics.contains_key("/rosout"), "{:?}", topics.keys());
+    assert_eq!(bag["files"][0]["metadata"][0]["name"], "dragline");
+}
+
 #[test]
 fn record_false_writes_no_file() {
     if !preflight("node_record", true) {
