@@ -232,6 +232,9 @@ def mode_settle(dp, service, timeout, h, d, a):
     if not ok:
         emit({"error": "service not available (request writer or reply reader unmatched)"})
         return 2
+    # Matched here does not mean matched there: the server may not have taken in our reply
+    # reader's discovery yet, and a volatile reply written before that is lost. Give it a moment.
+    time.sleep(0.5)
     # rmw_cyclonedds uses the request writer's instance handle as the client id.
     client_id = writer.instance_handle & 0xFFFFFFFFFFFFFFFF
     seq = 1

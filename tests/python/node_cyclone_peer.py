@@ -120,6 +120,9 @@ def mode_manoeuvre(dp, timeout, ns, hoist, drags, settle_drag):
                 and rep_reader.get_subscription_matched_status().current_count > 0, timeout):
         emit({"error": "service not available"})
         return 2
+    # Matched here does not mean matched there: the node may not have taken in our reply
+    # reader's discovery yet, and a volatile reply written before that is lost. Give it a moment.
+    time.sleep(0.5)
     client_id = req_writer.instance_handle & 0xFFFFFFFFFFFFFFFF
     req_writer.write(Settle_Request_(client_id, 1, hoist, settle_drag, 0.0))
     t0 = time.monotonic()
