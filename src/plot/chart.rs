@@ -3,7 +3,8 @@
 //! tension against drag length.
 
 use super::{
-    colour, err, extent, padded, text, tick, Figure, PlotError, DESC_PX, LABEL_PX, NOTE_PX,
+    colour, draw_mesh, err, extent, padded, text, tick, Figure, PlotError, DESC_PX, LABEL_PX,
+    NOTE_PX,
 };
 use crate::chart::{Chart, ChartPoint, Status};
 use plotters::coord::types::RangedCoordf64;
@@ -122,16 +123,11 @@ impl Figure for PoseFigure<'_> {
             .y_label_area_size(POSE_Y_AREA)
             .build_cartesian_2d(xr.clone(), zr.clone())
             .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("distance out along the boom from the swing axis (m)")
-            .y_desc("height above the ground (m)")
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
-            .axis_desc_style(text(DESC_PX))
-            .label_style(text(LABEL_PX))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        draw_mesh(
+            &mut ch,
+            "distance out along the boom from the swing axis (m)",
+            "height above the ground (m)",
+        )?;
         // The ground.
         ch.draw_series(LineSeries::new(
             vec![(xr.start, 0.0), (xr.end, 0.0)],
@@ -287,16 +283,11 @@ impl Figure for CarryFigure<'_> {
             .y_label_area_size(80)
             .build_cartesian_2d(drag_range(self.chart), padded(y0, y1, 0.08, 5.0))
             .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("drag rope length from the drum (m)")
-            .y_desc("carry angle, lip up positive (deg)")
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
-            .axis_desc_style(text(DESC_PX))
-            .label_style(text(LABEL_PX))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        draw_mesh(
+            &mut ch,
+            "drag rope length from the drum (m)",
+            "carry angle, lip up positive (deg)",
+        )?;
         for (i, c) in self.chart.cycles.iter().enumerate() {
             let col = colour(i);
             let pts: Vec<(f64, f64)> = converged(&c.points)

@@ -1,7 +1,7 @@
 //! Time histories of a manoeuvre, after the paper's figures 6-8: bucket CG x and z and the
 //! carry angle against time, one line per run (with and without the artificial loads).
 
-use super::{colour, err, extent, padded, text, tick, Figure, PlotError, DESC_PX, LABEL_PX};
+use super::{colour, draw_mesh, err, extent, padded, text, Figure, PlotError, LABEL_PX};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -111,16 +111,7 @@ impl Figure for HistoryFigure<'_> {
             .y_label_area_size(90)
             .build_cartesian_2d(padded(t0, t1, 0.0, 1.0), padded(y0, y1, 0.08, q.min_span()))
             .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("time (s)")
-            .y_desc(q.axis())
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
-            .axis_desc_style(text(DESC_PX))
-            .label_style(text(LABEL_PX))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        draw_mesh(&mut ch, "time (s)", q.axis())?;
         for (i, h) in self.runs.iter().enumerate() {
             let col = colour(i);
             let pts: Vec<(f64, f64)> = h

@@ -5,6 +5,7 @@
 pub mod chart;
 pub mod maneuver;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -114,6 +115,24 @@ pub fn extent(v: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
             None => Some((x, x)),
             Some((lo, hi)) => Some((lo.min(x), hi.max(x))),
         })
+}
+
+/// A linear chart's grid, tick labels ([`tick`]) and axis titles, in the figures' text sizes.
+pub fn draw_mesh<DB: DrawingBackend>(
+    ch: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<(), PlotError> {
+    ch.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .axis_desc_style(text(DESC_PX))
+        .label_style(text(LABEL_PX))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)
 }
 
 /// A text style in the embedded font.
