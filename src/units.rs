@@ -7,34 +7,26 @@ pub const FT: f64 = 0.3048;
 
 /// Parse a length: `8.0`, `8.0m` or `26.25ft` (m).
 pub fn parse_length(s: &str) -> Result<f64, String> {
-    let t = s.trim();
-    let (num, scale) = if let Some(n) = t.strip_suffix("ft") {
-        (n, FT)
-    } else if let Some(n) = t.strip_suffix('m') {
-        (n, 1.0)
-    } else {
-        (t, 1.0)
-    };
-    let v: f64 = num.trim().parse().map_err(|_| {
+    with_unit(s, &[("ft", FT), ("m", 1.0)]).ok_or_else(|| {
         format!("`{s}` is not a length: write metres (`8.0`, `8.0m`) or feet (`26.25ft`)")
-    })?;
-    Ok(v * scale)
+    })
 }
 
 /// Parse an angle in radians, or degrees with a `deg` suffix (rad).
 pub fn parse_angle(s: &str) -> Result<f64, String> {
+    with_unit(s, &[("deg", std::f64::consts::PI / 180.0), ("rad", 1.0)])
+        .ok_or_else(|| format!("`{s}` is not an angle: write radians (`0.3`) or degrees (`15deg`)"))
+}
+
+/// A number with an optional unit suffix, times the first matching suffix's scale (a bare
+/// number: scale 1); `None` if the rest is not a number.
+fn with_unit(s: &str, units: &[(&str, f64)]) -> Option<f64> {
     let t = s.trim();
-    let (num, scale) = if let Some(n) = t.strip_suffix("deg") {
-        (n, std::f64::consts::PI / 180.0)
-    } else if let Some(n) = t.strip_suffix("rad") {
-        (n, 1.0)
-    } else {
-        (t, 1.0)
-    };
-    let v: f64 = num.trim().parse().map_err(|_| {
-        format!("`{s}` is not an angle: write radians (`0.3`) or degrees (`15deg`)")
-    })?;
-    Ok(v * scale)
+    let (num, scale) = units
+        .iter()
+        .find_map(|&(u, k)| t.strip_suffix(u).map(|n| (n, k)))
+        .unwrap_or((t, 1.0));
+    num.trim().parse::<f64>().ok().map(|v| v * scale)
 }
 
 /// Parse an angle in degrees, or with an explicit `deg` or `rad` suffix (rad).
