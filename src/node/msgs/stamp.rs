@@ -22,29 +22,18 @@ fn positive(t: Time) -> Option<u64> {
 impl MessageStamp for Float64 {}
 impl MessageStamp for SettleRequest {}
 
-impl MessageStamp for Command {
-    fn stamp_ns(&self) -> Option<u64> {
-        positive(self.header.stamp)
-    }
+/// `MessageStamp` from `header.stamp`.
+macro_rules! header_stamp {
+    ($($t:ty),+) => {$(
+        impl MessageStamp for $t {
+            fn stamp_ns(&self) -> Option<u64> {
+                positive(self.header.stamp)
+            }
+        }
+    )+};
 }
 
-impl MessageStamp for PoseStamped {
-    fn stamp_ns(&self) -> Option<u64> {
-        positive(self.header.stamp)
-    }
-}
-
-impl MessageStamp for EquilibriumState {
-    fn stamp_ns(&self) -> Option<u64> {
-        positive(self.header.stamp)
-    }
-}
-
-impl MessageStamp for DiagnosticArray {
-    fn stamp_ns(&self) -> Option<u64> {
-        positive(self.header.stamp)
-    }
-}
+header_stamp!(Command, PoseStamped, EquilibriumState, DiagnosticArray);
 
 impl MessageStamp for Log {
     fn stamp_ns(&self) -> Option<u64> {
