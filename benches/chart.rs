@@ -7,24 +7,11 @@
 //! and the points' status counts.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dragline::chart::{run, Chart, ChartSpec, Method, Status};
+use dragline::chart::{run, Chart, ChartSpec, Status};
 use dragline::rig::{reference_rig, ArtificialPreset, RigSpec};
 use dragline::settle::find_preset;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-
-const FT: f64 = 0.3048;
-
-fn spec(rest_hold_s: Option<f64>) -> ChartSpec {
-    ChartSpec {
-        hoist_m: [31.0, 28.8, 26.9].iter().map(|f| f * FT).collect(),
-        drag_m: (0..=16).map(|k| (11.0 + 0.25 * k as f64) * FT).collect(),
-        azimuth_rad: 0.0,
-        payload: None,
-        method: Method::Static,
-        rest_hold_s,
-    }
-}
 
 fn chart(pool: &rayon::ThreadPool, rig: &RigSpec, preset: &ArtificialPreset) -> Chart {
     chart_held(pool, rig, preset, None)
@@ -36,7 +23,7 @@ fn chart_held(
     preset: &ArtificialPreset,
     rest_hold_s: Option<f64>,
 ) -> Chart {
-    let s = spec(rest_hold_s);
+    let s = ChartSpec::paper_three_cycles(rest_hold_s);
     pool.install(|| run(rig, preset, &s, &|_| {}))
         .expect("the chart runs")
 }

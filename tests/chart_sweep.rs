@@ -3,11 +3,10 @@
 //! step on the solved state, `rest_hold_s: Some(0.0)`) give the same statuses and poses; one thread and two give identical charts (each cycle
 //! is its own warm-started sequence, whatever the pool).
 
-use dragline::chart::{run, Chart, ChartSpec, Method, Status};
+use dragline::chart::{run, Chart, ChartSpec, Status};
 use dragline::rig::reference_rig;
 use dragline::settle::find_preset;
 
-const FT: f64 = 0.3048;
 /// Agreement of the two rest checks: the hold moves a state at rest by round-off only.
 const SAME_POSITION_M: f64 = 1e-9;
 const SAME_ANGLE_DEG: f64 = 1e-7;
@@ -15,14 +14,7 @@ const SAME_ANGLE_DEG: f64 = 1e-7;
 fn three_cycles(rest_hold_s: Option<f64>, threads: usize) -> Chart {
     let rig = reference_rig();
     let preset = find_preset(&rig, None).expect("preset");
-    let spec = ChartSpec {
-        hoist_m: [31.0, 28.8, 26.9].iter().map(|f| f * FT).collect(),
-        drag_m: (0..=16).map(|k| (11.0 + 0.25 * k as f64) * FT).collect(),
-        azimuth_rad: 0.0,
-        payload: None,
-        method: Method::Static,
-        rest_hold_s,
-    };
+    let spec = ChartSpec::paper_three_cycles(rest_hold_s);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -2,7 +2,9 @@
 //! paper's pose chart, its figures 11-14). Each hoist length is one cycle, its drag lengths
 //! swept in order by one `Simulator`, every point warm-started from the one before; the cycles
 //! run in parallel on the caller's rayon pool. Pure: numbers in, points out; no files, no
-//! terminal.
+//! terminal. [`ChartSpec::paper_three_cycles`] is the paper's three cycles (what
+//! `dragline chart --hoist 31ft,28.8ft,26.9ft --drag 11ft:15ft:0.25ft` charts, and the chart
+//! benchmark).
 //!
 //! ```no_run
 //! use dragline::chart::{run, ChartSpec, Method};

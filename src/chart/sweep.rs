@@ -4,6 +4,7 @@ use super::point::ChartPoint;
 use crate::rig::{ArtificialPreset, Payload, RigSpec};
 use crate::settle::{Command, CommandError, SimError, Simulator};
 use crate::statics::StaticOptions;
+use crate::units::FT;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -46,6 +47,22 @@ pub struct ChartSpec {
     /// a residual near 1e-10 of the rig weight, but it no longer catches an equilibrium that
     /// drifts away (an unstable one) within the hold.
     pub rest_hold_s: Option<f64>,
+}
+
+impl ChartSpec {
+    /// The paper's three cycles on the static method: hoist 31, 28.8 and 26.9 ft; drag 11 to
+    /// 15 ft by 0.25 ft (17 points a cycle; `dragline chart --hoist 31ft,28.8ft,26.9ft --drag
+    /// 11ft:15ft:0.25ft`), boom azimuth 0, the rig's payload; `rest_hold_s` as in the field.
+    pub fn paper_three_cycles(rest_hold_s: Option<f64>) -> ChartSpec {
+        ChartSpec {
+            hoist_m: [31.0, 28.8, 26.9].iter().map(|f| f * FT).collect(),
+            drag_m: (0..=16).map(|k| (11.0 + 0.25 * k as f64) * FT).collect(),
+            azimuth_rad: 0.0,
+            payload: None,
+            method: Method::Static,
+            rest_hold_s,
+        }
+    }
 }
 
 /// A machine point (boom point, fairlead) at the chart's azimuth (world, m).
