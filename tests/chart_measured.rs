@@ -6,21 +6,10 @@
 #![cfg(all(feature = "cli", feature = "node"))]
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn dragline(args: &[&str]) -> Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_dragline"))
-        .args(args)
-        .output()
-        .expect("run dragline");
-    println!(
-        "$ dragline {}\n{}{}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+mod cli_common;
+use cli_common::dragline;
 
 const CHART: [&str; 5] = [
     "chart",

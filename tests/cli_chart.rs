@@ -8,7 +8,10 @@
 
 use std::collections::HashMap;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod cli_common;
+use cli_common::{dragline, run};
 
 /// Agreement of the chart with the dynamic settle.
 const POSITION_M: f64 = 1e-4;
@@ -17,24 +20,6 @@ const ANGLE_DEG: f64 = 0.01;
 /// plus 1e-6 of the rig weight (the settle's rest bound on the force residual, 77 N rig).
 const TENSION_REL: f64 = 1e-3;
 const TENSION_ABS_N: f64 = 1e-4;
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_dragline")
-}
-
-fn dragline(args: &[&str]) -> Output {
-    let out = Command::new(bin())
-        .args(args)
-        .output()
-        .expect("run dragline");
-    println!(
-        "$ dragline {}\n{}{}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
 
 fn chart(args: &[&str], dir: &Path) -> Output {
     let mut a = vec!["chart"];
@@ -261,10 +246,7 @@ fn chart_agrees_with_independent_dynamic_settles() {
             .iter()
             .map(|(h, d)| {
                 s.spawn(move || {
-                    let out = Command::new(bin())
-                        .args(["settle", "--hoist", h, "--drag", d, "--json"])
-                        .output()
-                        .expect("run settle");
+                    let out = run(&["settle", "--hoist", h, "--drag", d, "--json"]);
                     assert!(out.status.success(), "settle {h} {d}: {:?}", out.status);
                     serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("json")
                 })

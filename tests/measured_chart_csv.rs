@@ -3,24 +3,9 @@
 //! `dragline calibrate`, which recovers a perturbed attachment coordinate of the true rig.
 
 use serde_json::Value;
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_dragline");
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the dragline binary runs")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
+mod cli_common;
+use cli_common::{run, text};
 
 #[test]
 fn chart_csv_reads_as_measured_and_calibrates_back_to_the_true_rig() {

@@ -1,0 +1,34 @@
+//! Shared helpers of the tests that run the real `dragline` binary (`tests/calibrate_cli.rs`,
+//! `chart_*.rs`, `cli_chart.rs`, `measured_chart_csv.rs` include it with `mod cli_common;`;
+//! built on its own it has no tests).
+#![cfg(all(feature = "cli", feature = "node"))]
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+/// The binary cargo built for these tests.
+pub const BIN: &str = env!("CARGO_BIN_EXE_dragline");
+
+/// `dragline ARGS`, its output collected.
+pub fn run(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the dragline binary runs")
+}
+
+/// stdout then stderr, as text.
+pub fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// `dragline ARGS`, the command line and its output printed (shown when a test fails).
+pub fn dragline(args: &[&str]) -> Output {
+    let out = run(args);
+    println!("$ dragline {}\n{}", args.join(" "), text(&out));
+    out
+}
