@@ -242,23 +242,29 @@ fn paper_csv() -> &'static str {
     "tests/data/measured/paper-example.csv"
 }
 
-#[test]
-fn refuses_a_parameter_the_data_cannot_see() {
+/// `calibrate` on the paper's measurements fitting `fit`: exits 2 and writes no rig; its text.
+fn refused_fit(fit: &str) -> String {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("never.yaml");
-    // The rig is symmetric about its vertical plane: moving the dump rope's end on the drag
-    // cluster sideways changes neither the carry angle nor x, z to first order.
     let o = run(&[
         "calibrate",
         "--measured",
         paper_csv(),
         "--fit",
-        "machine.drag_reel_offset,bodies.drag_cluster.points.dump_rope.y",
+        fit,
         "--out",
         out.to_str().expect("path"),
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    let t = text(&o);
+    assert!(!out.exists());
+    text(&o)
+}
+
+#[test]
+fn refuses_a_parameter_the_data_cannot_see() {
+    // The rig is symmetric about its vertical plane: moving the dump rope's end on the drag
+    // cluster sideways changes neither the carry angle nor x, z to first order.
+    let t = refused_fit("machine.drag_reel_offset,bodies.drag_cluster.points.dump_rope.y");
     assert!(
         t.contains("not identifiable") && t.contains("cannot see"),
         "{t}"
@@ -268,26 +274,15 @@ fn refuses_a_parameter_the_data_cannot_see() {
         !t.contains("machine.drag_reel_offset ("),
         "only the blind one named: {t}"
     );
-    assert!(!out.exists());
 }
 
 #[test]
 fn refuses_parameters_the_data_see_only_together() {
-    let dir = tempfile::tempdir().expect("tmp");
-    let out = dir.path().join("never.yaml");
     // Left and right drag hitch heights fitted separately: carry angles (in the boom plane) see
     // only their mean.
-    let o = run(&[
-        "calibrate",
-        "--measured",
-        paper_csv(),
-        "--fit",
+    let t = refused_fit(
         "bodies.bucket.points.drag_hitch_left.z,bodies.bucket.points.drag_hitch_right.z",
-        "--out",
-        out.to_str().expect("path"),
-    ]);
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    let t = text(&o);
+    );
     assert!(
         t.contains("not identifiable") && t.contains("condition number"),
         "{t}"
@@ -300,7 +295,6 @@ fn refuses_parameters_the_data_see_only_together() {
         t.contains("x bodies.bucket.points.drag_hitch_right.z"),
         "{t}"
     );
-    assert!(!out.exists());
 }
 
 #[test]
