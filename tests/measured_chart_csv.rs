@@ -61,39 +61,33 @@ fn chart_csv_reads_as_measured_and_calibrates_back_to_the_true_rig() {
     let rig = dir.path().join("perturbed.yaml");
     std::fs::write(&rig, perturbed).expect("write");
     let out = dir.path().join("fitted.yaml");
-    let o = run(&[
-        "calibrate",
-        "--measured",
-        csv_path.to_str().expect("path"),
-        "--rig",
-        rig.to_str().expect("path"),
-        "--fit",
-        "bodies.bucket.points.arch.x",
-        "--sigma-position",
-        "2mm_not_a_length",
-        "--out",
-        out.to_str().expect("path"),
-    ]);
+    let calibrate = |sigmas: &[&str]| {
+        let mut a = vec![
+            "calibrate",
+            "--measured",
+            csv_path.to_str().expect("path"),
+            "--rig",
+            rig.to_str().expect("path"),
+            "--fit",
+            "bodies.bucket.points.arch.x",
+            "--out",
+            out.to_str().expect("path"),
+        ];
+        a.extend_from_slice(sigmas);
+        run(&a)
+    };
+    let o = calibrate(&["--sigma-position", "2mm_not_a_length"]);
     assert_eq!(
         o.status.code(),
         Some(2),
         "bad --sigma-position: {}",
         text(&o)
     );
-    let o = run(&[
-        "calibrate",
-        "--measured",
-        csv_path.to_str().expect("path"),
-        "--rig",
-        rig.to_str().expect("path"),
-        "--fit",
-        "bodies.bucket.points.arch.x",
+    let o = calibrate(&[
         "--sigma-position",
         "0.002",
         "--sigma-angle",
         "0.5",
-        "--out",
-        out.to_str().expect("path"),
         "--json",
     ]);
     assert!(o.status.success(), "calibrate: {}", text(&o));
