@@ -188,31 +188,19 @@ mod tests {
 
     #[test]
     fn finds_rosenbrock_minimum() {
-        let mut pr = Rosen;
-        let p0 = [-1.2, 1.0];
-        let r0 = pr.residuals(&p0).expect("start");
-        let res = minimise(
-            &mut pr,
-            &p0,
-            r0,
-            &[[-2.0, 2.0], [-2.0, 2.0]],
-            &LmOptions::default(),
-        )
-        .expect("runs");
+        let fit = |bounds: &[[f64; 2]]| {
+            let mut pr = Rosen;
+            let p0 = [-1.2, 1.0];
+            let r0 = pr.residuals(&p0).expect("start");
+            minimise(&mut pr, &p0, r0, bounds, &LmOptions::default()).expect("runs")
+        };
+        let res = fit(&[[-2.0, 2.0], [-2.0, 2.0]]);
         assert!(
             (res.p[0] - 1.0).abs() < 1e-6 && (res.p[1] - 1.0).abs() < 1e-6,
             "{res:?}"
         );
         // A bound that excludes the minimum: the fit ends on it.
-        let r0 = pr.residuals(&p0).expect("start");
-        let res = minimise(
-            &mut pr,
-            &p0,
-            r0,
-            &[[-2.0, 0.5], [-2.0, 2.0]],
-            &LmOptions::default(),
-        )
-        .expect("runs");
+        let res = fit(&[[-2.0, 0.5], [-2.0, 2.0]]);
         assert!((res.p[0] - 0.5).abs() < 1e-9, "{res:?}");
     }
 }
