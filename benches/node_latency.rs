@@ -21,17 +21,27 @@
 use std::time::{Duration, Instant};
 
 use dragline::node::context::RosEnvironment;
-use dragline::node::interface::{COMMAND_QOS, LATCHED_QOS};
+use dragline::node::interface::{Qos, COMMAND_QOS, LATCHED_QOS};
 use dragline::node::msgs::{EquilibriumState, Float64, RosType};
 use dragline::node::names::to_ros2_client_name;
 use futures::StreamExt;
-use ros2_client::{NodeName, NodeOptions, Publisher};
+use ros2_client::{Node, NodeName, NodeOptions, Publisher};
 
 /// The recording node's domain; the other one is on the next.
 const DOMAIN: u16 = 49;
 
 fn ft(x: f64) -> f64 {
     x * 0.3048
+}
+
+/// The DDS topic `name` (ROS name) of type `M` with `qos`.
+fn topic<M: RosType>(node: &Node, name: &str, qos: Qos) -> rustdds::Topic {
+    node.create_topic(
+        &to_ros2_client_name(name).expect("name"),
+        M::message_type_name(),
+        &qos.ros2_client(),
+    )
+    .expect("topic")
 }
 
 fn percentile(v: &[f64], p: f64) -> f64 {
@@ -119,23 +129,11 @@ impl Target {
             .expect("node");
         let spinner = node.spinner().expect("spinner");
         tokio::spawn(spinner.spin());
-        let state_topic = node
-            .create_topic(
-                &to_ros2_client_name("/dragline/state").expect("name"),
-                EquilibriumState::message_type_name(),
-                &LATCHED_QOS.ros2_client(),
-            )
-            .expect("topic");
+        let state_topic = topic::<EquilibriumState>(&node, "/dragline/state", LATCHED_QOS);
         let state = node
             .create_subscription::<EquilibriumState>(&state_topic, Some(LATCHED_QOS.ros2_client()))
             .expect("subscription");
-        let cmd_topic = node
-            .create_topic(
-                &to_ros2_client_name("/dragline/drag_length_cmd").expect("name"),
-                Float64::message_type_name(),
-                &COMMAND_QOS.ros2_client(),
-            )
-            .expect("topic");
+        let cmd_topic = topic::<Float64>(&node, "/dragline/drag_length_cmd", COMMAND_QOS);
         let drag = node
             .create_publisher::<Float64>(&cmd_topic, Some(COMMAND_QOS.ros2_client()))
             .expect("publisher");
