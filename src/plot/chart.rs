@@ -192,22 +192,9 @@ impl Figure for PoseFigure<'_> {
                     }),
             )
             .map_err(err)?;
-            let marks: Vec<(f64, f64)> = self
-                .measured
-                .iter()
-                .filter(|m| m.cycle == i)
-                .filter_map(|m| Some((m.cg_r_m?, m.cg_z_m?)))
-                .collect();
-            if !marks.is_empty() {
-                ch.draw_series(
-                    marks
-                        .iter()
-                        .map(|&p| Circle::new(p, 6, col.stroke_width(2))),
-                )
-                .map_err(err)?
-                .label(format!("{} (measured)", cycle_label(c.hoist_m)))
-                .legend(move |(x, y)| Circle::new((x + 12, y), 6, col.stroke_width(2)));
-            }
+            measured_marks(&mut ch, self.measured, i, c.hoist_m, col, |m| {
+                Some((m.cg_r_m?, m.cg_z_m?))
+            })?;
         }
         let refused: Vec<(f64, f64)> = self
             .chart
@@ -294,22 +281,9 @@ impl Figure for CarryFigure<'_> {
                 .map(|p| (p.drag_m, p.carry_angle_deg))
                 .collect();
             line_with_crosses(&mut ch, &pts, col, predicted(c.hoist_m, self.measured))?;
-            let marks: Vec<(f64, f64)> = self
-                .measured
-                .iter()
-                .filter(|m| m.cycle == i)
-                .filter_map(|m| Some((m.drag_m, m.carry_deg?)))
-                .collect();
-            if !marks.is_empty() {
-                ch.draw_series(
-                    marks
-                        .iter()
-                        .map(|&p| Circle::new(p, 6, col.stroke_width(2))),
-                )
-                .map_err(err)?
-                .label(format!("{} (measured)", cycle_label(c.hoist_m)))
-                .legend(move |(x, y)| Circle::new((x + 12, y), 6, col.stroke_width(2)));
-            }
+            measured_marks(&mut ch, self.measured, i, c.hoist_m, col, |m| {
+                Some((m.drag_m, m.carry_deg?))
+            })?;
         }
         unreachable_marks(&mut ch, self.chart, |p| p.carry_angle_deg)?;
         legend(&mut ch, SeriesLabelPosition::UpperRight)
@@ -321,6 +295,34 @@ fn converged_points(chart: &Chart) -> impl Iterator<Item = &ChartPoint> {
 }
 
 type Ch<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Cycle `cycle`'s measured poses as circles at `at(mark)` (marks without it skipped), with
+/// one legend entry `<cycle> (measured)` if there are any.
+fn measured_marks<'a, DB: DrawingBackend + 'a>(
+    ch: &mut Ch<'a, DB>,
+    measured: &[MeasuredMark],
+    cycle: usize,
+    hoist_m: f64,
+    col: RGBColor,
+    at: impl Fn(&MeasuredMark) -> Option<(f64, f64)>,
+) -> Result<(), PlotError> {
+    let marks: Vec<(f64, f64)> = measured
+        .iter()
+        .filter(|m| m.cycle == cycle)
+        .filter_map(at)
+        .collect();
+    if !marks.is_empty() {
+        ch.draw_series(
+            marks
+                .iter()
+                .map(|&p| Circle::new(p, 6, col.stroke_width(2))),
+        )
+        .map_err(err)?
+        .label(format!("{} (measured)", cycle_label(hoist_m)))
+        .legend(move |(x, y)| Circle::new((x + 12, y), 6, col.stroke_width(2)));
+    }
+    Ok(())
+}
 
 fn line_with_crosses<'a, DB, X, Y>(
     ch: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
