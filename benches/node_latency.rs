@@ -16,7 +16,8 @@
 //! Printed: medians and p99 of each, per variant, and the ratios on / off of the medians.
 //!
 //! `.ci/netns-run cargo bench --bench node_latency` (`-- quick` for 4 runs of each instead of
-//! 12; `NODE_LATENCY_RUNS=N` to choose). Refuses to open DDS outside a loopback-only namespace.
+//! 12; `NODE_LATENCY_RUNS=N` to choose; `NODE_LATENCY_ENGINE=static` for the static fast path,
+//! `-p engine:=static`, on both nodes). Refuses to open DDS outside a loopback-only namespace.
 
 use std::time::{Duration, Instant};
 
@@ -216,10 +217,17 @@ impl Target {
     }
 }
 
-async fn on_and_off(runs: usize, bag_dir: &str) -> (Target, Target) {
+/// Both nodes run the settle method `engine` (the `engine` parameter: `dynamic` or `static`).
+async fn on_and_off(runs: usize, bag_dir: &str, engine: &str) -> (Target, Target) {
     let bag_param = format!("bag_directory:={bag_dir}");
-    let mut on = Target::start("recording on", DOMAIN, &[bag_param.as_str()]).await;
-    let mut off = Target::start("recording off", DOMAIN + 1, &["record:=false"]).await;
+    let engine_param = format!("engine:={engine}");
+    let mut on = Target::start("recording on", DOMAIN, &[&bag_param, &engine_param]).await;
+    let mut off = Target::start(
+        "recording off",
+        DOMAIN + 1,
+        &["record:=false", &engine_param],
+    )
+    .await;
     on.ready().await;
     off.ready().await;
     tokio::time::sleep(Duration::from_millis(500)).await;
@@ -252,6 +260,8 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(if quick { 4 } else { 12 });
+    // NODE_LATENCY_ENGINE=static measures the static fast path instead of the dynamic settle.
+    let engine = std::env::var("NODE_LATENCY_ENGINE").unwrap_or_else(|_| "dynamic".into());
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -259,13 +269,17 @@ fn main() {
         .expect("runtime");
     println!(
         "node_latency: {runs} runs each of a 0.5 ft drag step (15.1 <-> 14.6 ft, hoist 26.25 ft) \
-         over DDS on loopback, recording on and off, alternating"
+         over DDS on loopback, recording on and off, alternating, engine {engine}"
     );
     let bags = tempfile::Builder::new()
         .prefix("node_latency_bags")
         .tempdir()
         .expect("temporary bag directory");
-    let (on, off) = rt.block_on(on_and_off(runs, &bags.path().display().to_string()));
+    let (on, off) = rt.block_on(on_and_off(
+        runs,
+        &bags.path().display().to_string(),
+        &engine,
+    ));
     println!();
     for t in [&on, &off] {
         println!("{}:", t.label);

@@ -8,7 +8,7 @@
 # Units: SI (m, s, rad, Hz). Every value below is the built-in default; delete a line to keep
 # the default, change it to override. Most can also be changed at run time:
 #   ros2 param set /dragline/dragline_equilibrium preset paper
-# (rig_file, preset, speeds and settle.* take effect on the next command; initial.*,
+# (rig_file, preset, speeds and settle.* take effect on the next command; initial.*, engine,
 # service_mapping and the recording parameters are read-only after startup).
 /dragline/dragline_equilibrium:
   ros__parameters:
@@ -39,6 +39,9 @@
       hoist_length: 8.001
       drag_length: 4.60248
       boom_azimuth: 0.0
+    # Settle method: dynamic (the paper's damped RK4 settle, seconds per command) or static
+    # (the static solve, then the same rest check: milliseconds).
+    engine: dynamic
     # ~/settle on the wire: cyclone (rmw_cyclonedds_cpp clients) or enhanced (rmw_fastrtps).
     service_mapping: cyclone
     # Record every message received and published to an MCAP bag (rosbag2 layout), one file

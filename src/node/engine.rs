@@ -1,6 +1,7 @@
 //! The settle method behind the node, as a trait, so the worker and the `~/settle` service do
-//! not care how an equilibrium is found. Today it is the dynamic-relaxation [`Simulator`]; a
-//! static solver can implement the same trait later and be swapped in at [`EngineFactory`].
+//! not care how an equilibrium is found: the paper's dynamic relaxation ([`Simulator`] stepping
+//! to rest, seconds) or the static fast path ([`StaticPath`]: the static solve, then the same
+//! rest check, milliseconds). The `engine` parameter picks one ([`EngineChoice`]).
 
 use std::sync::Arc;
 
@@ -9,6 +10,7 @@ use crate::rig::{ArtificialPreset, RigSpec, SettleSpec};
 use crate::settle::{
     Command, CommandError, Equilibrium, SettleReport, SimError, Simulator, Transient,
 };
+use crate::statics::StaticOptions;
 
 /// Something that settles a rig: takes a command at any time, advances in small chunks (so the
 /// caller can look at its inbox, its clock and its stop flag in between), and reports.
@@ -126,4 +128,127 @@ pub fn dynamic_relaxation(
 ) -> Result<Box<dyn SettleEngine>, SimError> {
     let rig = Arc::unwrap_or_clone(rig);
     Ok(Box::new(Simulator::new(rig, preset, initial)?))
+}
+
+/// The static fast path: each command's equilibrium solved directly (`statics::solve`, warm from
+/// the current state) and then confirmed by the settle loop's own rest check (f_T = 0, the rig's
+/// rest hold), stepped in the worker's chunks like the dynamic settle. If the solve fails, the
+/// dynamic settle carries on from the current state. No reeling transient: the state jumps.
+#[derive(Clone)]
+pub struct StaticPath {
+    sim: Simulator,
+    /// Whether the current command has been solved (or tried).
+    placed: bool,
+}
+
+impl SettleEngine for StaticPath {
+    fn command(&mut self, cmd: &Command) -> Result<(), CommandError> {
+        self.sim.command(cmd)?;
+        self.placed = false;
+        Ok(())
+    }
+
+    fn advance(&mut self, max_steps: u32) -> bool {
+        if !self.placed {
+            self.placed = true;
+            self.sim.place_static(&StaticOptions::default());
+        }
+        SettleEngine::advance(&mut self.sim, max_steps)
+    }
+
+    fn done(&self) -> bool {
+        self.placed && self.sim.done()
+    }
+
+    fn transient(&self) -> Transient {
+        self.sim.transient()
+    }
+
+    fn report(&self) -> SettleReport {
+        self.sim.report()
+    }
+
+    fn equilibrium(&mut self) -> Equilibrium {
+        self.sim.equilibrium()
+    }
+
+    fn pose(&mut self) -> Pose {
+        self.sim.pose()
+    }
+
+    fn current_command(&self) -> Command {
+        self.sim.current_command()
+    }
+
+    fn rig(&self) -> &RigSpec {
+        &self.sim.rig
+    }
+
+    fn set_settle_spec(&mut self, spec: SettleSpec) {
+        self.sim.rig.settle = spec;
+    }
+
+    fn set_preset(&mut self, preset: ArtificialPreset) {
+        self.sim.set_preset(preset)
+    }
+
+    fn preset_name(&self) -> &str {
+        &self.sim.preset().name
+    }
+
+    fn boxed_clone(&self) -> Box<dyn SettleEngine> {
+        Box::new(self.clone())
+    }
+}
+
+/// The static fast path ([`StaticPath`]), cold-started like [`dynamic_relaxation`].
+pub fn static_path(
+    rig: Arc<RigSpec>,
+    preset: ArtificialPreset,
+    initial: &Command,
+) -> Result<Box<dyn SettleEngine>, SimError> {
+    let rig = Arc::unwrap_or_clone(rig);
+    Ok(Box::new(StaticPath {
+        sim: Simulator::new(rig, preset, initial)?,
+        placed: false,
+    }))
+}
+
+/// The `engine` parameter: which settle method the node runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EngineChoice {
+    /// `dynamic`: the paper's damped RK4 settle ([`dynamic_relaxation`]).
+    #[default]
+    Dynamic,
+    /// `static`: the static solve confirmed by the rest check ([`static_path`]).
+    Static,
+}
+
+impl EngineChoice {
+    /// The parameter value.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EngineChoice::Dynamic => "dynamic",
+            EngineChoice::Static => "static",
+        }
+    }
+
+    /// From the parameter value.
+    pub fn parse(v: &str) -> Result<EngineChoice, String> {
+        match v {
+            "dynamic" => Ok(EngineChoice::Dynamic),
+            "static" => Ok(EngineChoice::Static),
+            other => Err(format!(
+                "parameter 'engine' = '{other}': must be 'dynamic' or 'static'"
+            )),
+        }
+    }
+
+    /// The engine factory of this method.
+    pub fn factory(self) -> EngineFactory {
+        match self {
+            EngineChoice::Dynamic => dynamic_relaxation,
+            EngineChoice::Static => static_path,
+        }
+    }
 }

@@ -6,7 +6,7 @@
 //! - `rig_file`, `preset`, `reel_speed`, `swing_speed` and `settle.*`: on the next command (a
 //!   settle in progress keeps what it started with; a new rig cold-starts at that command);
 //! - `transient_rate`, `tf_rate`, `world_frame`, `frame_prefix`: at once;
-//! - `initial.*`, `service_mapping` and the recording ones (`record`, `bag_directory`,
+//! - `initial.*`, `engine`, `service_mapping` and the recording ones (`record`, `bag_directory`,
 //!   `max_bag_size`, `max_bag_duration`): read-only after startup (set them with `-p` or a
 //!   params file).
 //!
@@ -21,6 +21,7 @@ use std::sync::{Arc, RwLock};
 
 use ros2_client::ParameterValue;
 
+use crate::node::engine::EngineChoice;
 use crate::node::ros_args::ParamValue;
 use crate::rig::{load_rig_file, reference_rig, RigSpec, SettleSpec};
 use crate::settle::{find_preset, Command};
@@ -74,6 +75,8 @@ pub struct Settings {
     pub frame_prefix: String,
     /// `initial.*`: the command the node settles at startup.
     pub initial: Command,
+    /// `engine`: the settle method (`dynamic` or `static`).
+    pub engine: EngineChoice,
     /// `service_mapping`.
     pub service_mapping: ServiceMappingChoice,
     /// `record`, `bag_directory`, `max_bag_size`, `max_bag_duration`.
@@ -270,6 +273,13 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "boom azimuth settled at startup"
     ),
     doc!(
+        "engine",
+        String,
+        "",
+        true,
+        "settle method: `dynamic` (the paper's damped RK4 settle, seconds) or `static` (the static solve confirmed by the same rest check, milliseconds)"
+    ),
+    doc!(
         "service_mapping",
         String,
         "",
@@ -350,6 +360,7 @@ impl Settings {
             world_frame: "world".into(),
             frame_prefix: String::new(),
             initial: PAPER_INITIAL,
+            engine: EngineChoice::Dynamic,
             service_mapping: ServiceMappingChoice::Cyclone,
             recording: RecordingSettings::default(),
         })
@@ -375,6 +386,7 @@ impl Settings {
             "initial.hoist_length" => D(self.initial.hoist_length_m),
             "initial.drag_length" => D(self.initial.drag_length_m),
             "initial.boom_azimuth" => D(self.initial.boom_azimuth_rad),
+            "engine" => S(self.engine.as_str().into()),
             "service_mapping" => S(self.service_mapping.as_str().into()),
             "record" => B(self.recording.record),
             "bag_directory" => S(self.recording.bag_directory.clone()),
@@ -528,6 +540,7 @@ impl Settings {
                 check_frame_id(name, v, true)?;
                 self.frame_prefix = v.to_owned();
             }
+            "engine" => self.engine = EngineChoice::parse(v)?,
             "service_mapping" => {
                 self.service_mapping = match v {
                     "cyclone" => ServiceMappingChoice::Cyclone,

@@ -22,7 +22,7 @@ use tokio::signal::unix::{signal, SignalKind};
 use tokio::sync::mpsc;
 
 use crate::node::context::{ContextError, RosEnvironment};
-use crate::node::engine::{dynamic_relaxation, EngineFactory};
+use crate::node::engine::EngineFactory;
 use crate::node::interface::{self, SERVICE_QOS};
 use crate::node::msgs::{settle_service_type_name, Log, SettleRequest, SettleResponse};
 use crate::node::names::{to_ros2_client_name, NameError};
@@ -140,7 +140,7 @@ pub fn main(args: &NodeArgs, ros: RosArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let result = runtime.block_on(run(args, &ros, dynamic_relaxation, TapPoint::default()));
+    let result = runtime.block_on(run(args, &ros, None, TapPoint::default()));
     runtime.shutdown_timeout(Duration::from_millis(200));
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -156,13 +156,14 @@ pub fn main(args: &NodeArgs, ros: RosArgs) -> ExitCode {
     }
 }
 
-/// The node, with the settle method `factory`, until a signal. Every message it receives or
+/// The node, with the settle method `factory` (`None`: the one the `engine` parameter names),
+/// until a signal. Every message it receives or
 /// publishes goes through `tap`, to which the node attaches its own recorder (parameter
 /// `record`) next to whatever the caller attached.
 pub async fn run(
     args: &NodeArgs,
     ros: &RosArgs,
-    factory: EngineFactory,
+    factory: Option<EngineFactory>,
     mut tap: TapPoint,
 ) -> Result<(), NodeError> {
     let mut sigint = signal(SignalKind::interrupt())?;
@@ -224,6 +225,7 @@ pub async fn run(
             .await;
     }
 
+    let factory = factory.unwrap_or_else(|| params::read(&settings).engine.factory());
     let (worker_tx, mut worker_rx) = mpsc::channel(256);
     let worker = Worker::spawn(Arc::clone(&settings), factory, worker_tx)?;
     let (input_tx, mut input_rx) = mpsc::channel(256);

@@ -1,8 +1,8 @@
 //! Runs a [`Plan`] through the node's settle engine, offline and as fast as it goes, and
 //! compares each settle with the bag's answer to it.
 //!
-//! The engine is the node's ([`crate::node::engine::dynamic_relaxation`], with the node's
-//! [`merged_spec`]), handled as the node's worker handles it: a cold start at the initial command
+//! The engine is the node's (the one its recorded `engine` parameter names,
+//! [`crate::node::engine::EngineChoice`], with the node's [`merged_spec`]), handled as the node's worker handles it: a cold start at the initial command
 //! that is settled without a retarget, then each target taken from the state the last one left;
 //! a settle the rig cannot take (unreachable) or that diverged goes back to the last good state.
 
@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::node::engine::{dynamic_relaxation, SettleEngine};
+use crate::node::engine::SettleEngine;
 use crate::node::interface::segment_name;
 use crate::node::worker::merged_spec;
 use crate::replay::bag::RecordedAnswer;
@@ -112,7 +112,7 @@ pub fn run(
                 }
             }
             _ => {
-                let mut e = dynamic_relaxation(
+                let mut e = setup.engine.factory()(
                     Arc::clone(&setup.rig),
                     setup.preset.clone(),
                     &setup.initial,

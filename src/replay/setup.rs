@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use ros2_client::ParameterValue;
 
+use crate::node::engine::EngineChoice;
 use crate::node::params::{param_doc, ParamKind, Phase, Settings};
 use crate::node::ros_args::{parse_params_yaml, ParamValue};
 use crate::record::BagMetadata;
@@ -27,6 +28,8 @@ pub struct Setup {
     pub settle: SettleSpec,
     /// The command the node cold-started at.
     pub initial: Command,
+    /// The settle method the node ran (its `engine` parameter).
+    pub engine: EngineChoice,
     /// Where the initial command came from.
     pub initial_source: String,
     /// Namespace the node recorded under (from the metadata), if known.
@@ -145,6 +148,7 @@ impl Setup {
             preset,
             settle: settings.settle,
             initial: settings.initial,
+            engine: settings.engine,
             initial_source: if from_params {
                 "recorded parameters initial.*".into()
             } else {

@@ -389,20 +389,30 @@ impl Simulator {
     /// settle loop's own rest check (f_T = 0, the rig's rest hold). The report says `converged`
     /// only if that check passes; otherwise the dynamic settle continues from there.
     pub fn settle_static(&mut self, opts: &crate::statics::StaticOptions) -> SettleReport {
+        self.place_static(opts);
+        self.settle()
+    }
+
+    /// The first half of [`Simulator::settle_static`]: solve the current command's static
+    /// equilibrium and put the simulator there, at the end of its move, with the rest check
+    /// starting now. Returns whether a solution was found; if not, nothing changes and stepping
+    /// continues the dynamic settle. Stepping afterwards (to `done`) is the rest check.
+    pub fn place_static(&mut self, opts: &crate::statics::StaticOptions) -> bool {
         let target = self.command;
         let end = self.schedule.end_s().max(self.t_s);
         let drive = self.drive(end, 0.0);
         let solved = crate::statics::solve(&self.sys, &drive, &self.y, opts)
             .or_else(|_| crate::statics::solve_cold(&self.sys, &drive, opts));
-        if let Ok(sol) = solved {
-            self.static_iterations = Some(sol.iterations);
-            self.y.copy_from_slice(&sol.state);
-            self.good.copy_from_slice(&sol.state);
-            self.t_s = end;
-            self.schedule = Schedule::hold(knot(end, &target));
-            self.ctl.check_now(end);
-        }
-        self.settle()
+        let Ok(sol) = solved else {
+            return false;
+        };
+        self.static_iterations = Some(sol.iterations);
+        self.y.copy_from_slice(&sol.state);
+        self.good.copy_from_slice(&sol.state);
+        self.t_s = end;
+        self.schedule = Schedule::hold(knot(end, &target));
+        self.ctl.check_now(end);
+        true
     }
 
     /// Step for `seconds` of simulated time whatever the phase (a manoeuvre's time history).

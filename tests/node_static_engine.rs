@@ -1,0 +1,104 @@
+//! The node with `-p engine:=static` (the static solve, confirmed by the settle loop's own rest
+//! check) against a Cyclone DDS peer driving the paper's five drag steps: every answer converged,
+//! and each carry angle equal to the paper's dynamic settle (the library's `Simulator`, warm
+//! from step to step, run here in-process) within the rest criterion's resolution. The node's own
+//! engine time per step is printed (speed is measured by `benches/node_latency.rs` with
+//! `NODE_LATENCY_ENGINE=static`).
+//!
+//! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
+#![cfg(feature = "node")]
+
+#[path = "node_common.rs"]
+mod common;
+
+use std::time::Duration;
+
+use common::*;
+use dragline::rig::reference_rig;
+use dragline::settle::{find_preset, Command, Simulator};
+use serde_json::Value;
+
+/// Static vs dynamic equilibrium: both pass the same rest check; measured 1.3e-4° at most over
+/// the chart points (`tests/statics_chart.rs`).
+const SAME_CARRY_DEG: f64 = 0.01;
+
+/// The paper's steps settled by the dynamic engine, warm from one to the next (deg).
+fn dynamic_carries() -> Vec<f64> {
+    let rig = reference_rig();
+    let preset = find_preset(&rig, None).expect("preset");
+    let cmd = |d: f64| Command {
+        hoist_length_m: ft(PAPER_HOIST_FT),
+        drag_length_m: ft(d),
+        boom_azimuth_rad: 0.0,
+        payload: None,
+    };
+    let mut sim = Simulator::new(rig, preset, &cmd(PAPER_DRAG_FT[0])).expect("simulator");
+    PAPER_DRAG_FT
+        .iter()
+        .map(|&d| {
+            sim.command(&cmd(d)).expect("command");
+            assert!(sim.settle().converged, "dynamic settle at {d} ft");
+            sim.equilibrium().pose.carry_angle_deg
+        })
+        .collect()
+}
+
+#[test]
+fn static_engine_answers_the_paper_manoeuvre_like_the_dynamic_one() {
+    if !preflight("node_static_engine", true) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 68;
+    let node = NodeProcess::start(domain, &["node", "--ros-args", "-p", "engine:=static"]);
+    assert!(
+        node.wait_stderr("at rest", Duration::from_secs(60)),
+        "the startup settle did not finish:\n{}",
+        node.stderr_text()
+    );
+    let drags: Vec<String> = PAPER_DRAG_FT
+        .iter()
+        .map(|d| format!("{}", ft(*d)))
+        .collect();
+    let mut peer = PyPeer::start(
+        "node_cyclone_peer.py",
+        domain,
+        &[
+            "manoeuvre",
+            "60",
+            "/dragline",
+            &format!("{}", ft(PAPER_HOIST_FT)),
+            &drags.join(","),
+            &format!("{}", ft(14.1)),
+        ],
+    );
+    let code = peer.finish(Duration::from_secs(120));
+    let seen = peer.seen.join("\n");
+    assert_eq!(code, Some(0), "cyclone peer failed:\n{seen}");
+    let steps: Vec<Value> = peer.values("step");
+    assert_eq!(steps.len(), 5, "{seen}");
+    let expected = dynamic_carries();
+    for ((s, d), want) in steps.iter().zip(PAPER_DRAG_FT).zip(&expected) {
+        assert_eq!(s["state"]["converged"], true, "{s}");
+        assert!((s["drag"].as_f64().unwrap_or(0.0) - ft(d)).abs() < 1e-12);
+        let got = s["carry_angle"].as_f64().unwrap_or(f64::NAN).to_degrees();
+        assert!(
+            (got - want).abs() < SAME_CARRY_DEG,
+            "carry at {d} ft: static engine {got}°, dynamic {want}°"
+        );
+        eprintln!(
+            "{d} ft: carry {got:.4}° (dynamic {want:.4}°), engine {:.1} ms, peer latency {:.1} ms",
+            s["state"]["wall_time"].as_f64().unwrap_or(f64::NAN) * 1e3,
+            s["latency"].as_f64().unwrap_or(f64::NAN) * 1e3
+        );
+    }
+    let reply = &peer.values("reply")[0];
+    assert_eq!(reply["state"]["converged"], true, "{seen}");
+    let asked = reply["state"]["carry_angle"].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        (asked.to_degrees() - expected[2]).abs() < SAME_CARRY_DEG,
+        "~/settle at 14.1 ft: {}° vs {}°",
+        asked.to_degrees(),
+        expected[2]
+    );
+}
