@@ -305,10 +305,28 @@ fn publish_plays_the_recorded_outputs_at_recorded_timing_scaled_by_the_rate() {
         span * 1e3,
         expected_span * 1e3
     );
-    // Stated tolerance: median gap within 5 ms, whole span within 2 % + 20 ms.
+    // The pace over the whole run, robust to a few samples the loaded receiver took in late
+    // (seen once: the first one 96 ms late, shortening the first-to-last span by 7 %): the
+    // median of the slopes between every pair of samples (Theil-Sen), s per sample.
+    let mut slopes = Vec::new();
+    for i in 0..times.len() {
+        for j in i + 1..times.len() {
+            slopes.push((times[j] - times[i]) / (j - i) as f64);
+        }
+    }
+    slopes.sort_by(f64::total_cmp);
+    let pace = slopes[slopes.len() / 2];
+    println!(
+        "pace {:.2} ms per sample (expected {:.2} ms)",
+        pace * 1e3,
+        expected * 1e3
+    );
+    // Stated tolerance: median gap within 5 ms, the pace within 2 %, the whole span within
+    // 10 % + 50 ms (rate 1 would double all three).
     assert!((median - expected).abs() < 0.005, "median gap {median}");
+    assert!((pace - expected).abs() < 0.02 * expected, "pace {pace}");
     assert!(
-        (span - expected_span).abs() < 0.02 * expected_span + 0.02,
+        (span - expected_span).abs() < 0.1 * expected_span + 0.05,
         "span {span}"
     );
 
