@@ -479,3 +479,25 @@ pub fn ft(x: f64) -> f64 {
 /// The paper's manoeuvre: hoist 26.25 ft held, drag 15.1 ... 13.1 ft in 0.5 ft steps.
 pub const PAPER_HOIST_FT: f64 = 26.25;
 pub const PAPER_DRAG_FT: [f64; 5] = [15.1, 14.6, 14.1, 13.6, 13.1];
+
+/// The Cyclone peer (`node_cyclone_peer.py manoeuvre`) driving the node under `/dragline` on
+/// `domain` through the paper's five drag steps (hoist 26.25 ft held, 60 s per answer), then
+/// calling `~/settle` at 14.1 ft.
+pub fn paper_manoeuvre_peer(domain: u16) -> PyPeer {
+    let drags: Vec<String> = PAPER_DRAG_FT
+        .iter()
+        .map(|d| format!("{}", ft(*d)))
+        .collect();
+    PyPeer::start(
+        "node_cyclone_peer.py",
+        domain,
+        &[
+            "manoeuvre",
+            "60",
+            "/dragline",
+            &format!("{}", ft(PAPER_HOIST_FT)),
+            &drags.join(","),
+            &format!("{}", ft(14.1)),
+        ],
+    )
+}

@@ -35,22 +35,7 @@ fn cyclone_peer_drives_the_paper_manoeuvre() {
     );
     // A late joiner: created after the latched samples were written.
     std::thread::sleep(Duration::from_millis(300));
-    let drags: Vec<String> = PAPER_DRAG_FT
-        .iter()
-        .map(|d| format!("{}", ft(*d)))
-        .collect();
-    let mut peer = PyPeer::start(
-        "node_cyclone_peer.py",
-        domain,
-        &[
-            "manoeuvre",
-            "60",
-            "/dragline",
-            &format!("{}", ft(PAPER_HOIST_FT)),
-            &drags.join(","),
-            &format!("{}", ft(14.1)),
-        ],
-    );
+    let mut peer = paper_manoeuvre_peer(domain);
     let code = peer.finish(Duration::from_secs(240));
     let seen = peer.seen.join("\n");
     assert_eq!(code, Some(0), "cyclone peer failed:\n{seen}");

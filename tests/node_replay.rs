@@ -55,22 +55,7 @@ fn the_nodes_bag_of_the_paper_manoeuvre_replays_with_every_equilibrium_matching(
         node.stderr_text()
     );
     std::thread::sleep(Duration::from_millis(300));
-    let drags: Vec<String> = PAPER_DRAG_FT
-        .iter()
-        .map(|d| format!("{}", ft(*d)))
-        .collect();
-    let mut peer = PyPeer::start(
-        "node_cyclone_peer.py",
-        domain,
-        &[
-            "manoeuvre",
-            "60",
-            "/dragline",
-            &format!("{}", ft(PAPER_HOIST_FT)),
-            &drags.join(","),
-            &format!("{}", ft(14.1)),
-        ],
-    );
+    let mut peer = paper_manoeuvre_peer(domain);
     let code = peer.finish(Duration::from_secs(300));
     assert_eq!(
         code,

@@ -56,22 +56,7 @@ fn static_engine_answers_the_paper_manoeuvre_like_the_dynamic_one() {
         "the startup settle did not finish:\n{}",
         node.stderr_text()
     );
-    let drags: Vec<String> = PAPER_DRAG_FT
-        .iter()
-        .map(|d| format!("{}", ft(*d)))
-        .collect();
-    let mut peer = PyPeer::start(
-        "node_cyclone_peer.py",
-        domain,
-        &[
-            "manoeuvre",
-            "60",
-            "/dragline",
-            &format!("{}", ft(PAPER_HOIST_FT)),
-            &drags.join(","),
-            &format!("{}", ft(14.1)),
-        ],
-    );
+    let mut peer = paper_manoeuvre_peer(domain);
     let code = peer.finish(Duration::from_secs(120));
     let seen = peer.seen.join("\n");
     assert_eq!(code, Some(0), "cyclone peer failed:\n{seen}");
