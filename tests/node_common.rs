@@ -118,6 +118,17 @@ impl NodeProcess {
         NodeProcess::start_program(env!("CARGO_BIN_EXE_dragline"), domain, args, &[])
     }
 
+    /// `dragline ARGS...`, once it has logged the end of its startup settle ("at rest", 60 s).
+    pub fn start_settled(domain: u16, args: &[&str]) -> NodeProcess {
+        let node = NodeProcess::start(domain, args);
+        assert!(
+            node.wait_stderr("at rest", Duration::from_secs(60)),
+            "the startup settle did not finish:\n{}",
+            node.stderr_text()
+        );
+        node
+    }
+
     /// `program ARGS...` (a script that runs the node) with `ROS_DOMAIN_ID=domain` and `env`,
     /// in `target/tmp/node-cwd` (so default-path bags land there, not in the checkout).
     pub fn start_program(

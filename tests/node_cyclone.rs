@@ -27,12 +27,7 @@ fn cyclone_peer_drives_the_paper_manoeuvre() {
     }
     let _serial = serial();
     let domain = 41;
-    let node = NodeProcess::start(domain, &[]);
-    assert!(
-        node.wait_stderr("at rest", Duration::from_secs(60)),
-        "the startup settle did not finish:\n{}",
-        node.stderr_text()
-    );
+    let _node = NodeProcess::start_settled(domain, &[]);
     // A late joiner: created after the latched samples were written.
     std::thread::sleep(Duration::from_millis(300));
     let mut peer = paper_manoeuvre_peer(domain);

@@ -175,6 +175,32 @@ fn peer_lines(peer: &PyPeer, key: &str) -> BTreeMap<String, Vec<(f64, Value)>> {
     out
 }
 
+/// The `/rosout` lines the peer received that say the node is not recording.
+fn not_recording_lines(rx: &BTreeMap<String, Vec<(f64, Value)>>) -> Vec<&Value> {
+    rx["/rosout"]
+        .iter()
+        .map(|(_, v)| v)
+        .filter(|v| {
+            v["msg"]
+                .as_str()
+                .is_some_and(|m| m.contains("NOT recording"))
+        })
+        .collect()
+}
+
+/// The `<node>: recorder` entry of the last `/diagnostics` message the peer received.
+fn last_recorder_status(rx: &BTreeMap<String, Vec<(f64, Value)>>) -> Value {
+    let (_, last) = rx["/diagnostics"].last().expect("diagnostics");
+    last["status"]
+        .as_array()
+        .and_then(|s| {
+            s.iter()
+                .find(|st| st["name"] == "dragline_equilibrium: recorder")
+        })
+        .expect("recorder status")
+        .clone()
+}
+
 fn ns_of(t: f64) -> u64 {
     (t * 1e9) as u64
 }
@@ -236,13 +262,7 @@ fn tmpdir() -> tempfile::TempDir {
 fn start_node(domain: u16, extra: &[&str]) -> NodeProcess {
     let mut args = vec!["node", "--ros-args"];
     args.extend_from_slice(extra);
-    let node = NodeProcess::start(domain, &args);
-    assert!(
-        node.wait_stderr("at rest", Duration::from_secs(60)),
-        "the startup settle did not finish:\n{}",
-        node.stderr_text()
-    );
-    node
+    NodeProcess::start_settled(domain, &args)
 }
 
 fn manoeuvre_args(drags_ft: &[f64], settle_ft: Option<f64>) -> Vec<String> {
@@ -701,15 +721,7 @@ fn unwritable_bag_directory_is_reported_once_and_the_node_keeps_publishing() {
     assert_eq!(code, Some(0), "the node stopped answering");
     assert_eq!(peer.values("step").len(), 3);
     let rx = peer_lines(&peer, "rx");
-    let not_recording: Vec<&Value> = rx["/rosout"]
-        .iter()
-        .map(|(_, v)| v)
-        .filter(|v| {
-            v["msg"]
-                .as_str()
-                .is_some_and(|m| m.contains("NOT recording"))
-        })
-        .collect();
+    let not_recording = not_recording_lines(&rx);
     assert_eq!(not_recording.len(), 1, "{not_recording:?}");
     let line = &not_recording[0];
     assert_eq!(line["level"], 40, "ERROR");
@@ -718,14 +730,7 @@ fn unwritable_bag_directory_is_reported_once_and_the_node_keeps_publishing() {
     assert!(text.contains("keeps computing and publishing"), "{text}");
     assert!(text.contains("bag_directory"), "recovery hint: {text}");
     // /diagnostics: the recorder entry is an ERROR counting the lost messages.
-    let (_, last) = rx["/diagnostics"].last().expect("diagnostics");
-    let rec = last["status"]
-        .as_array()
-        .and_then(|s| {
-            s.iter()
-                .find(|st| st["name"] == "dragline_equilibrium: recorder")
-        })
-        .expect("recorder status");
+    let rec = last_recorder_status(&rx);
     assert_eq!(rec["level"], 2);
     let lost: u64 = rec["values"]
         .as_array()
@@ -788,27 +793,12 @@ fn a_full_disk_is_reported_once_and_the_node_keeps_publishing() {
     assert_eq!(code, Some(0), "the node stopped answering");
     assert_eq!(peer.values("step").len(), 4);
     let rx = peer_lines(&peer, "rx");
-    let full: Vec<&Value> = rx["/rosout"]
-        .iter()
-        .map(|(_, v)| v)
-        .filter(|v| {
-            v["msg"]
-                .as_str()
-                .is_some_and(|m| m.contains("NOT recording"))
-        })
-        .collect();
+    let full = not_recording_lines(&rx);
     assert_eq!(full.len(), 1, "{full:?}");
     let text = full[0]["msg"].as_str().unwrap_or_default();
     assert!(text.contains("disk full"), "{text}");
     assert!(text.contains("free disk space"), "{text}");
-    let (_, last) = rx["/diagnostics"].last().expect("diagnostics");
-    let rec = last["status"]
-        .as_array()
-        .and_then(|s| {
-            s.iter()
-                .find(|st| st["name"] == "dragline_equilibrium: recorder")
-        })
-        .expect("recorder status");
+    let rec = last_recorder_status(&rx);
     assert_eq!(rec["level"], 2, "{rec}");
     stop_with_sigterm(&mut node);
     // What was flushed before the disk filled is readable.

@@ -48,12 +48,7 @@ fn the_nodes_bag_of_the_paper_manoeuvre_replays_with_every_equilibrium_matching(
     let domain = 73;
     let dir = tempfile::tempdir().expect("tempdir");
     let bag_param = format!("bag_directory:={}", dir.path().display());
-    let mut node = NodeProcess::start(domain, &["node", "--ros-args", "-p", &bag_param]);
-    assert!(
-        node.wait_stderr("at rest", Duration::from_secs(60)),
-        "the startup settle did not finish:\n{}",
-        node.stderr_text()
-    );
+    let mut node = NodeProcess::start_settled(domain, &["node", "--ros-args", "-p", &bag_param]);
     std::thread::sleep(Duration::from_millis(300));
     let mut peer = paper_manoeuvre_peer(domain);
     let code = peer.finish(Duration::from_secs(300));

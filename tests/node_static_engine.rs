@@ -50,12 +50,7 @@ fn static_engine_answers_the_paper_manoeuvre_like_the_dynamic_one() {
     }
     let _serial = serial();
     let domain = 68;
-    let node = NodeProcess::start(domain, &["node", "--ros-args", "-p", "engine:=static"]);
-    assert!(
-        node.wait_stderr("at rest", Duration::from_secs(60)),
-        "the startup settle did not finish:\n{}",
-        node.stderr_text()
-    );
+    let _node = NodeProcess::start_settled(domain, &["node", "--ros-args", "-p", "engine:=static"]);
     let mut peer = paper_manoeuvre_peer(domain);
     let code = peer.finish(Duration::from_secs(120));
     let seen = peer.seen.join("\n");
@@ -72,7 +67,9 @@ fn static_engine_answers_the_paper_manoeuvre_like_the_dynamic_one() {
             "carry at {d} ft: static engine {got}°, dynamic {want}°"
         );
         eprintln!(
-            "{d} ft: carry {got:.4}° (dynamic {want:.4}°), engine {:.1} ms, peer latency {:.1} ms",
+            "{d} ft: carry {got:.6}° (dynamic {want:.6}°, difference {:.1e}°), engine {:.1} ms, \
+             peer latency {:.1} ms",
+            (got - want).abs(),
             s["state"]["wall_time"].as_f64().unwrap_or(f64::NAN) * 1e3,
             s["latency"].as_f64().unwrap_or(f64::NAN) * 1e3
         );
