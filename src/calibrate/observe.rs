@@ -3,7 +3,7 @@
 //! measurements.
 
 use crate::measured::MeasuredPose;
-use crate::model::{Drive, System};
+use crate::model::System;
 use crate::rig::RigSpec;
 use crate::settle::Command;
 use crate::statics::{solve, solve_cold, StaticOptions};
@@ -133,12 +133,7 @@ impl Evaluator {
                 line: p.line,
                 problem: e.to_string(),
             })?;
-            let drive = Drive {
-                hoist_free_m: p.hoist_m - sys.hoist_reel_offset_m,
-                drag_free_m: p.drag_m - sys.drag_reel_offset_m,
-                azimuth_rad: p.azimuth_rad,
-                ..Drive::default()
-            };
+            let drive = sys.held(p.hoist_m, p.drag_m, p.azimuth_rad);
             let warm = self.warm[i].as_ref().filter(|w| w.len() == sys.n_states);
             let sol = match warm {
                 Some(w) => solve(&sys, &drive, w, &self.opts)

@@ -283,7 +283,8 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
             CliMethod::Static => Method::Static,
             CliMethod::Dynamic => Method::Dynamic,
         },
-        rest_hold_s: a.rig.rest_hold,
+        // `--rest-hold` is already in the rig's settle section (RigArgs::load).
+        rest_hold_s: None,
     };
     std::fs::create_dir_all(&a.out).map_err(|e| {
         Failure::input(format!(

@@ -144,6 +144,18 @@ pub fn rot_z(a: f64) -> Matrix3<f64> {
 }
 
 impl System {
+    /// The drive that holds the ropes at commanded (drum-measured) lengths `hoist_m`, `drag_m`
+    /// (m) and the boom at `azimuth_rad`: free lengths are the commanded ones minus the reel
+    /// offsets (§5), every rate and f_T zero.
+    pub fn held(&self, hoist_m: f64, drag_m: f64, azimuth_rad: f64) -> Drive {
+        Drive {
+            hoist_free_m: hoist_m - self.hoist_reel_offset_m,
+            drag_free_m: drag_m - self.drag_reel_offset_m,
+            azimuth_rad,
+            ..Drive::default()
+        }
+    }
+
     /// Build the model of a rig with one of its presets (`None`: the rig's default).
     pub fn new(rig: &RigSpec, preset: Option<&ArtificialPreset>) -> System {
         let bodies: Vec<Body> = rig

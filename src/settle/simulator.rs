@@ -238,13 +238,13 @@ impl Simulator {
     fn drive(&self, t: f64, f_t: f64) -> Drive {
         let s = self.schedule.at(t);
         Drive {
-            hoist_free_m: s.knot.hoist_m - self.sys.hoist_reel_offset_m,
             hoist_rate_m_s: s.hoist_rate,
-            drag_free_m: s.knot.drag_m - self.sys.drag_reel_offset_m,
             drag_rate_m_s: s.drag_rate,
-            azimuth_rad: s.knot.azimuth_rad,
             azimuth_rate_rad_s: s.azimuth_rate,
             f_t,
+            ..self
+                .sys
+                .held(s.knot.hoist_m, s.knot.drag_m, s.knot.azimuth_rad)
         }
     }
 
