@@ -303,16 +303,38 @@ artificial_loads_paper:
     max_moment: 15.99865       # 11.8 ft*lb
     min_moment: 0.0       # 0 ft*lb
   # [T3] prints 0.4032 (left) vs 0.403 (right) drag-chain force factor; kept verbatim.
-  time_factor: {ramp_up: 0.3, ramp_down: 0.3, while_moving: 0.0}   # s, s, -  (Figure 5 shape)
+  # Figure 5's shape; the paper prints no durations. f_T is lowered once nothing has moved for
+  # 0.2 s (the floors above hold the bucket up to 2e-3 of the weight off its equilibrium), then
+  # over 5 s geometrically (f_T = 1e-4^(t/5 s), then 0), so the friction floor falls by the same
+  # fraction every second and the stuck bucket creeps after it onto its equilibrium.
+  time_factor: {ramp_up: 0.3, ramp_down: 5.0, ramp_down_shape: exponential, while_moving: 0.0}   # s, s, -, -
 
-# The project's preset: mass-proportional linear damping (|F| = rate * m * |v|, rates in 1/s) on
-# every particle and body, inertia-proportional on body rotation.  No dry-friction floor, so the
-# residual decays exponentially to zero and the accepted state needs no second settle once f_T is
-# off.  Rates chosen to maximise the slowest decay rate of the linearised, damped system over the
-# paper's example (examples/rates.rs: 2.4/s at drag 14.6 ft, 2.3/s at 13.1 ft; a uniform 6/s gives
-# 1.5/s and 2.9/s).  No linear damping can beat the slowest pendulum mode's own frequency
-# (about 2.6 rad/s here), which bounds how fast any preset reaches a 1e-6 residual.
+# The project's preset (the default): mass-proportional linear damping (|F| = rate * m * |v|,
+# rates in 1/s) on every particle and body, inertia-proportional on body rotation, plus a
+# crossing term: an extra rate applied only while a mass moves fast for the real force it feels
+# (speed > |a| * crossing_time, i.e. as it swings through its own equilibrium; see
+# src/model/artificial.rs). A linear damper cannot make a mode decay faster than the mode's own
+# frequency (the slowest pendulum modes here are about 2.6 rad/s); braking each swing where it
+# should end can. No dry-friction floor, so the residual goes to zero and the accepted state
+# needs no second settle once f_T is off. Rates tuned on the simulated time to rest after each
+# of the paper's four moves (examples/rest_times.rs; README, "Time to rest").
 artificial_loads_project:
+  default: {damping_rate: 12.0, crossing_damping_rate: 85.0, crossing_time: 0.37}   # 1/s, 1/s, s
+  bucket: {damping_rate: 4.8, crossing_damping_rate: 50.0, crossing_time: 0.67,
+           angular_damping_rate: 5.4, angular_crossing_damping_rate: 70.0, angular_crossing_time: 0.44}
+  spreader_bar: {damping_rate: 7.0, crossing_damping_rate: 90.0, crossing_time: 0.23,
+                 angular_damping_rate: 5.4, angular_crossing_damping_rate: 70.0, angular_crossing_time: 0.44}
+  hoist_cluster: {damping_rate: 7.0, crossing_damping_rate: 90.0, crossing_time: 0.23,
+                  angular_damping_rate: 5.4, angular_crossing_damping_rate: 70.0, angular_crossing_time: 0.44}
+  drag_cluster: {damping_rate: 7.0, crossing_damping_rate: 90.0, crossing_time: 0.23,
+                 angular_damping_rate: 5.4, angular_crossing_damping_rate: 70.0, angular_crossing_time: 0.44}
+  time_factor: {ramp_up: 0.05, ramp_down: 0.05, while_moving: 0.4}
+
+# Linear damping only (the project preset before the crossing term): rates chosen to maximise
+# the slowest decay rate of the linearised, damped system over the paper's example
+# (examples/rates.rs: 2.4/s at drag 14.6 ft, 2.3/s at 13.1 ft). Slower than `project` on the
+# paper's moves, but less sensitive to the rig's lengths (README, "Time to rest").
+artificial_loads_linear:
   default: {damping_rate: 9.0, angular_damping_rate: 9.0}     # 1/s, ropes and chains
   bucket: {damping_rate: 4.0, angular_damping_rate: 9.0}       # 1/s
   spreader_bar: {damping_rate: 4.0, angular_damping_rate: 9.0}

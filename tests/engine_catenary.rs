@@ -24,7 +24,7 @@ use dragline::catenary::{self, ElasticCatenary};
 use dragline::model::{Scratch, System, Vec3};
 use dragline::rig::{
     Anchor, ArtificialPreset, Limits, LoadLaw, MachinePoint, MachineSpec, MemberLoads, Payload,
-    RigSpec, RopeLength, RopeSpec, SettleSpec,
+    RampShape, RigSpec, RopeLength, RopeSpec, SettleSpec,
 };
 use dragline::settle::{Command, Simulator};
 
@@ -77,6 +77,7 @@ fn rope_rig(a: Vec3, b: Vec3, l0_m: f64, n: usize) -> RigSpec {
             bodies: vec![],
             ramp_up_s: 0.05,
             ramp_down_s: 0.05,
+            ramp_down_shape: RampShape::Smooth,
             while_moving: 1.0,
         }],
         default_preset: 0,

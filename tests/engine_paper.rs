@@ -45,7 +45,7 @@ fn table(name: &str, start: &HoldResult, holds: &[HoldResult]) {
 
 /// With the project's default preset: lip down at the longest drag, carry rising
 /// monotonically, the bucket closer to the boom point at every step, lateral offset < 1 cm,
-/// every rope taut, and at rest (strict criterion, f_T = 0) within each hold.
+/// every rope taut, and at rest (strict criterion, f_T = 0) within 3 s after each move.
 #[test]
 fn default_preset_follows_the_paper() {
     let (start, holds) = run(None);
@@ -84,13 +84,14 @@ fn default_preset_follows_the_paper() {
             h.min_tension_n
         );
     }
-    // Measured 3.6-6.6 s (see README: no linear damping beats the slowest pendulum mode,
-    // ~2.6-3.7 rad/s here). The aim is 3 s; this pins what the preset reaches. (After
-    // the accepted rest the hold goes on at f_T = 0, undamped: a residual just under the
-    // bound may beat back above it, and the controller then damps again.)
-    for h in &holds {
+    // The aim: at rest within 3 s of simulated time after each move. Measured 2.94,
+    // 2.27, 2.32, 2.85 s with the project preset (the crossing term; 3.6-6.6 s with linear
+    // damping alone, README "Time to rest"). (After the accepted rest the hold goes on at
+    // f_T = 0, undamped: a residual just under the bound may beat back above it, and the
+    // controller then damps again.)
+    for (i, h) in holds.iter().enumerate() {
         let t = h.time_to_rest_s.expect("at rest within the hold");
-        assert!(t < 8.0, "time to rest after the move {t} s");
+        assert!(t < 3.0, "time to rest after move {} {t} s", i + 1);
     }
 }
 
@@ -98,8 +99,10 @@ fn default_preset_follows_the_paper() {
 /// ends the bucket is within 1.5 mm and 0.2 deg of the equilibrium with Table 3's loads, and
 /// without artificial loads it is still swinging (off by more than 3 mm or 0.3 deg, and not at
 /// rest by the strict criterion). Table 3's friction floors (0.168 N on the bucket, 2e-3 of the
-/// rig weight) hold the bucket off the strict 1e-6 residual, so the strict criterion is not
-/// reached with them (reported, not hidden: see README).
+/// rig weight) hold the bucket off the strict 1e-6 residual until f_T is lowered; the preset's
+/// geometric release (f_T = 1e-4^(t/5 s)) lets it creep onto the strict rest before the last
+/// three holds end (8.30, 7.88, 7.43 s), not the first, where the bucket sticks 2e-3 of the
+/// weight off and the release sets it swinging (reported, not hidden: see README).
 #[test]
 fn table3_settles_within_the_hold_and_no_load_does_not() {
     let (s0, reference) = run(None);
@@ -132,4 +135,10 @@ fn table3_settles_within_the_hold_and_no_load_does_not() {
             "no-load case at rest"
         );
     }
+    let strict: Vec<bool> = paper.iter().map(|h| h.time_to_rest_s.is_some()).collect();
+    assert_eq!(
+        strict,
+        [false, true, true, true],
+        "which holds reach the strict rest with Table 3"
+    );
 }

@@ -4,7 +4,7 @@
 //! `parse_rig` never panics, on arbitrary text or on random mutations of the reference rig.
 
 use dragline::rig::{
-    load_rig_file, parse_rig, reference_rig, Anchor, RigError, RigSpec, RopeLength,
+    load_rig_file, parse_rig, reference_rig, Anchor, RampShape, RigError, RigSpec, RopeLength,
     REFERENCE_RIG_YAML,
 };
 use proptest::prelude::*;
@@ -694,4 +694,61 @@ fn every_single_line_deletion_of_the_reference_rig_is_an_error_or_a_valid_rig() 
             panic!("deleting line {} ({:?}): {e}", i + 1, lines[i]);
         }
     }
+}
+
+/// The crossing term needs its time scale, and an unknown ramp-down shape is refused; both name
+/// the field. The reference rig states both, and the project preset's values are read.
+#[test]
+fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
+    let rig = parse_rig(REFERENCE_RIG_YAML).expect("the reference rig parses");
+    let project = rig.preset("project").expect("project preset");
+    let bucket = &project.bodies[rig.bucket];
+    assert_eq!(
+        (
+            bucket.force.crossing_rate_per_s,
+            bucket.force.crossing_time_s
+        ),
+        (50.0, 0.67)
+    );
+    assert_eq!(bucket.moment.crossing_rate_per_s, 70.0);
+    let linear = rig.preset("linear").expect("linear preset");
+    assert!(linear
+        .bodies
+        .iter()
+        .chain(&linear.ropes)
+        .all(|m| m.force.crossing_rate_per_s == 0.0 && m.moment.crossing_rate_per_s == 0.0));
+    assert_eq!(
+        rig.preset("paper").expect("paper").ramp_down_shape,
+        RampShape::Exponential
+    );
+    assert_eq!(
+        project.ramp_down_shape,
+        RampShape::Smooth,
+        "the default shape"
+    );
+
+    let default_line =
+        "default: {damping_rate: 12.0, crossing_damping_rate: 85.0, crossing_time: 0.37}";
+    assert!(REFERENCE_RIG_YAML.contains(default_line));
+    let no_time = REFERENCE_RIG_YAML.replace(
+        default_line,
+        "default: {damping_rate: 12.0, crossing_damping_rate: 85.0}",
+    );
+    let msg = parse_rig(&no_time)
+        .expect_err("crossing rate without its time")
+        .to_string();
+    assert!(
+        msg.contains("artificial_loads_project.default.crossing_time") && msg.contains("positive"),
+        "{msg}"
+    );
+
+    let shape = "ramp_down_shape: exponential,";
+    assert!(REFERENCE_RIG_YAML.contains(shape));
+    let bad = REFERENCE_RIG_YAML.replace(shape, "ramp_down_shape: linear,");
+    let msg = parse_rig(&bad).expect_err("unknown shape").to_string();
+    assert!(
+        msg.contains("artificial_loads_paper.time_factor.ramp_down_shape")
+            && msg.contains("`linear` is not a ramp shape"),
+        "{msg}"
+    );
 }

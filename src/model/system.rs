@@ -562,7 +562,8 @@ impl System {
                 let o = s.bead_offset + 6 * i;
                 let v = Vec3::new(y[o + 3], y[o + 4], y[o + 5]);
                 let m = sc.bead_mass[s.bead_index + i];
-                let f = sc.bead_force[s.bead_index + i] + artificial::force(law, f_t, m, &v);
+                let real = sc.bead_force[s.bead_index + i];
+                let f = real + artificial::force(law, f_t, m, &v, &real);
                 let a = f / m;
                 dy[o..o + 3].copy_from_slice(v.as_slice());
                 dy[o + 3..o + 6].copy_from_slice(a.as_slice());
@@ -572,10 +573,11 @@ impl System {
             let kin = sc.kin[b];
             let props = sc.props[b];
             let law = &self.loads.bodies[b];
-            let force =
-                sc.body_force[b] + artificial::force(&law.force, f_t, props.mass_kg, &kin.v);
-            let moment_b = kin.rot.transpose() * sc.body_moment_w[b]
-                + artificial::moment(&law.moment, f_t, &props.inertia, &kin.omega);
+            let real_f = sc.body_force[b];
+            let force = real_f + artificial::force(&law.force, f_t, props.mass_kg, &kin.v, &real_f);
+            let real_m = kin.rot.transpose() * sc.body_moment_w[b];
+            let moment_b =
+                real_m + artificial::moment(&law.moment, f_t, &props.inertia, &kin.omega, &real_m);
             let o = self.body_offset + BODY_STATES * b;
             body::derivative(
                 &kin,
@@ -590,7 +592,15 @@ impl System {
             let o = sh.state_offset;
             let w = y[o + 1];
             let m = self.sheave_mass(sh);
-            let fa = artificial::force(&self.loads.sheaves[k], f_t, m, &Vec3::new(w, 0.0, 0.0)).x;
+            let real = Vec3::new(sc.sheave_force[k], 0.0, 0.0);
+            let fa = artificial::force(
+                &self.loads.sheaves[k],
+                f_t,
+                m,
+                &Vec3::new(w, 0.0, 0.0),
+                &real,
+            )
+            .x;
             dy[o] = w;
             dy[o + 1] = (sc.sheave_force[k] + fa) / m;
         }

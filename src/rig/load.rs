@@ -533,14 +533,23 @@ fn check_topology(bodies: &[BodySpec], ropes: &[RopeSpec]) -> Result<(), RigErro
 }
 
 fn parse_law(n: &Node, force: bool) -> Result<LoadLaw, RigError> {
-    let (f, mx, mn, rate) = if force {
-        ("force_factor", "max_force", "min_force", "damping_rate")
+    let (f, mx, mn, rate, cross, cross_t) = if force {
+        (
+            "force_factor",
+            "max_force",
+            "min_force",
+            "damping_rate",
+            "crossing_damping_rate",
+            "crossing_time",
+        )
     } else {
         (
             "moment_factor",
             "max_moment",
             "min_moment",
             "angular_damping_rate",
+            "angular_crossing_damping_rate",
+            "angular_crossing_time",
         )
     };
     let get = |k: &str, default: f64| -> Result<f64, RigError> {
@@ -554,7 +563,15 @@ fn parse_law(n: &Node, force: bool) -> Result<LoadLaw, RigError> {
         factor: get(f, 0.0)?,
         min: get(mn, 0.0)?,
         max: get(mx, f64::INFINITY)?,
+        crossing_rate_per_s: get(cross, 0.0)?,
+        crossing_time_s: get(cross_t, 0.0)?,
     };
+    if law.crossing_rate_per_s > 0.0 && law.crossing_time_s <= 0.0 {
+        return Err(RigError::Invalid {
+            field: join(n.path, cross_t),
+            problem: format!("must be positive (s) when `{cross}` is set"),
+        });
+    }
     if law.min > law.max {
         return Err(RigError::Invalid {
             field: join(n.path, mn),
@@ -589,6 +606,7 @@ fn parse_presets(
         let mut rope_loads: Vec<Option<MemberLoads>> = vec![None; ropes.len()];
         let mut body_loads: Vec<Option<MemberLoads>> = vec![None; bodies.len()];
         let mut time = (0.3, 0.3, 0.0);
+        let mut ramp_down_shape = RampShape::Smooth;
         for (member, mc) in n.entries()? {
             match member.as_str() {
                 "applies_to" | "default" => continue,
@@ -599,6 +617,20 @@ fn parse_presets(
                         t.req("ramp_down")?.node().non_negative()?,
                         t.req("while_moving")?.node().non_negative()?,
                     );
+                    if let Some(c) = t.opt("ramp_down_shape")? {
+                        ramp_down_shape = match c.node().str()? {
+                            "smooth" => RampShape::Smooth,
+                            "exponential" => RampShape::Exponential,
+                            other => {
+                                return Err(RigError::Invalid {
+                                    field: c.path.clone(),
+                                    problem: format!(
+                                        "`{other}` is not a ramp shape (smooth or exponential)"
+                                    ),
+                                })
+                            }
+                        };
+                    }
                     continue;
                 }
                 _ => {}
@@ -639,6 +671,7 @@ fn parse_presets(
             bodies: bodies_l,
             ramp_up_s: time.0,
             ramp_down_s: time.1,
+            ramp_down_shape,
             while_moving: time.2,
         });
     }

@@ -101,9 +101,11 @@ pub struct RopeSpec {
     pub relaxation_time_s: f64,
 }
 
-/// One artificial-load law (MODEL.md §6, extended by a mass-proportional linear term):
-/// |F| = f_T·(clamp(factor·V², min, max) + rate·m·V), opposite to the velocity: the bounds
-/// apply to the paper's quadratic term only, so the linear term decays with no floor.
+/// One artificial-load law (MODEL.md §6, extended by a mass-proportional linear term and a
+/// crossing term): |F| = f_T·(clamp(factor·V², min, max) + (rate + crossing·w)·m·V), opposite
+/// to the velocity, where w = V⁸/(V⁸ + (|a|·τ)⁸) is near 1 only while the mass moves fast for
+/// the real acceleration |a| it has, i.e. as it passes through its own equilibrium. The bounds
+/// apply to the paper's quadratic term only, so the linear terms decay with no floor.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct LoadLaw {
     /// Mass- (or inertia-) proportional linear damping rate (1/s); 0 in the paper's preset.
@@ -114,6 +116,11 @@ pub struct LoadLaw {
     pub min: f64,
     /// Upper bound of the magnitude (N or N·m).
     pub max: f64,
+    /// Extra linear rate applied as the mass crosses its equilibrium (1/s); 0 = off.
+    pub crossing_rate_per_s: f64,
+    /// Time scale τ of the crossing test (s): the crossing rate takes over once the speed
+    /// exceeds |a|·τ (half of it at equality).
+    pub crossing_time_s: f64,
 }
 
 impl LoadLaw {
@@ -123,6 +130,8 @@ impl LoadLaw {
         factor: 0.0,
         min: 0.0,
         max: f64::INFINITY,
+        crossing_rate_per_s: 0.0,
+        crossing_time_s: 0.0,
     };
 }
 
@@ -147,8 +156,22 @@ pub struct ArtificialPreset {
     pub ramp_up_s: f64,
     /// Time to lower f_T from 1 to 0 before the state is checked (s).
     pub ramp_down_s: f64,
+    /// How f_T falls over `ramp_down_s`.
+    pub ramp_down_shape: RampShape,
     /// f_T while the ropes are reeling (0 in the paper).
     pub while_moving: f64,
+}
+
+/// The shape of f_T's fall from 1 to 0 (MODEL.md §6, paper Figure 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RampShape {
+    /// 1 − smoothstep: C¹, the whole fall in the middle of the ramp.
+    Smooth,
+    /// Geometric: f_T = 10⁻⁴ˣ over the ramp (x from 0 to 1), then 0. A dry-friction floor
+    /// (f_T·min) then falls by the same fraction per second all the way down, slowly enough for
+    /// a stuck mass to creep after it onto its equilibrium instead of being let go at once.
+    Exponential,
 }
 
 impl ArtificialPreset {
@@ -160,6 +183,7 @@ impl ArtificialPreset {
             bodies: vec![MemberLoads::default_none(); bodies],
             ramp_up_s: 0.0,
             ramp_down_s: 0.0,
+            ramp_down_shape: RampShape::Smooth,
             while_moving: 0.0,
         }
     }

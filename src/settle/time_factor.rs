@@ -1,11 +1,13 @@
 //! The artificial-load time factor f_T (MODEL.md §6, paper Figure 5) and the rest check (§7).
 //!
 //! f_T sits at the preset's `while_moving` value while the ropes reel, rises smoothly to 1 once
-//! they hold, stays at 1 until the state is quiet, falls smoothly to 0, and only then is the
-//! state checked for rest. If it is not at rest within a while, f_T is raised again.
+//! they hold, stays at 1 until the state has been quiet for a moment (or, with a dry-friction
+//! floor, until nothing has moved for a moment: the state is stuck), falls to 0 along the
+//! preset's ramp shape, and only then is the state checked for rest. If it is not at rest
+//! within a short while, f_T is raised again.
 
 use crate::model::Motion;
-use crate::rig::{ArtificialPreset, SettleSpec};
+use crate::rig::{ArtificialPreset, RampShape, SettleSpec};
 use serde::Serialize;
 
 /// Where the settle is.
@@ -36,8 +38,17 @@ pub enum Phase {
 
 /// Longest time f_T stays at 1 waiting for quiet before it is lowered anyway (s).
 pub const MAX_DAMPING_S: f64 = 4.0;
-/// Longest time the check may run with f_T = 0 before f_T is raised again (s).
-pub const MAX_CHECK_S: f64 = 1.0;
+/// Longest time the check may run with f_T = 0 before f_T is raised again (s). Short: with no
+/// artificial load nothing decays but the ropes' own damping, so waiting rarely helps.
+pub const MAX_CHECK_S: f64 = 0.1;
+/// How long the state must stay quiet (at half the tolerances) with f_T = 1 before f_T is
+/// lowered (s): one quiet instant can be a dip of a faster oscillation.
+pub const CALM_S: f64 = 0.05;
+/// Where the exponential ramp down ends before f_T is set to 0: a floor of 2e-3 of the weight
+/// (Table 3 on the bucket) is then 2e-7 of it, under the rest criterion's 1e-6.
+pub const EXPONENTIAL_RAMP_END: f64 = 1e-4;
+/// With a dry-friction floor, how long nothing may move before f_T is lowered (s).
+pub const STUCK_S: f64 = 0.2;
 
 /// The f_T controller.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -50,12 +61,36 @@ pub struct TimeFactor {
     while_moving: f64,
     /// Whether the preset applies any artificial load at all.
     active: bool,
+    /// Whether any load has a dry-friction floor (`min` > 0), so the state can stick.
+    floored: bool,
+    still_since_s: Option<f64>,
+    calm_since_s: Option<f64>,
+    ramp_down_shape: RampShape,
 }
 
 /// C¹ smooth step from 0 to 1 over x ∈ [0, 1].
 fn smooth(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
     x * x * (3.0 - 2.0 * x)
+}
+
+/// Whether `cond` has held since `*since` for at least `hold_s` at time `t` (s); restarts the
+/// clock when it does not hold.
+fn held(since: &mut Option<f64>, cond: bool, t: f64, hold_s: f64) -> bool {
+    if cond {
+        t - *since.get_or_insert(t) >= hold_s
+    } else {
+        *since = None;
+        false
+    }
+}
+
+/// f_T at fraction `x` ∈ [0, 1) of the ramp down.
+fn ramp_down(shape: RampShape, x: f64) -> f64 {
+    match shape {
+        RampShape::Smooth => 1.0 - smooth(x),
+        RampShape::Exponential => EXPONENTIAL_RAMP_END.powf(x.clamp(0.0, 1.0)),
+    }
 }
 
 impl TimeFactor {
@@ -72,6 +107,14 @@ impl TimeFactor {
             ramp_down_s: preset.ramp_down_s,
             while_moving: preset.while_moving,
             active,
+            floored: preset
+                .ropes
+                .iter()
+                .chain(&preset.bodies)
+                .any(|m| m.force.min > 0.0 || m.moment.min > 0.0),
+            still_since_s: None,
+            calm_since_s: None,
+            ramp_down_shape: preset.ramp_down_shape,
         }
     }
 
@@ -81,11 +124,16 @@ impl TimeFactor {
         self.quiet_since_s = None;
     }
 
+    /// Whether every speed and angular rate is below the rest tolerances scaled by `k`.
+    fn still(m: &Motion, spec: &SettleSpec, k: f64) -> bool {
+        m.max_speed_m_s < k * spec.rest_speed_m_s
+            && m.max_angular_rate_rad_s < k * spec.rest_angular_rate_rad_s
+    }
+
     /// Whether `m` meets the rest tolerances, scaled by `k`. The residual bound holds for every
     /// mass and for their sum, so an accepted state also balances globally to the same bound.
     fn quiet(m: &Motion, spec: &SettleSpec, k: f64) -> bool {
-        m.max_speed_m_s < k * spec.rest_speed_m_s
-            && m.max_angular_rate_rad_s < k * spec.rest_angular_rate_rad_s
+        Self::still(m, spec, k)
             && m.force_residual < k * spec.rest_force_residual
             && m.net_force_residual < k * spec.rest_force_residual
     }
@@ -119,9 +167,20 @@ impl TimeFactor {
                 }
                 Phase::Damping { t0_s } => {
                     self.f_t = 1.0;
-                    if !Self::quiet(m, spec, 0.5) && t - t0_s < MAX_DAMPING_S {
+                    // Calm: quiet for CALM_S. Stuck: with a dry-friction floor, nothing has
+                    // moved for STUCK_S, so more damping cannot help; lowering f_T lets go.
+                    let calm = held(&mut self.calm_since_s, Self::quiet(m, spec, 0.5), t, CALM_S);
+                    let stuck = held(
+                        &mut self.still_since_s,
+                        self.floored && Self::still(m, spec, 0.5),
+                        t,
+                        STUCK_S,
+                    );
+                    if !calm && !stuck && t - t0_s < MAX_DAMPING_S {
                         return self.f_t;
                     }
+                    self.calm_since_s = None;
+                    self.still_since_s = None;
                     Phase::RampDown { t0_s: t }
                 }
                 Phase::RampDown { t0_s } => {
@@ -130,7 +189,7 @@ impl TimeFactor {
                     } else {
                         1.0
                     };
-                    self.f_t = 1.0 - smooth(x);
+                    self.f_t = ramp_down(self.ramp_down_shape, x);
                     if x < 1.0 {
                         return self.f_t;
                     }

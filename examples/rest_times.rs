@@ -1,0 +1,110 @@
+//! Tuning aid for the project preset: the simulated time to rest after each of the paper's four
+//! moves, each started from its static equilibrium, with the project preset's rates replaced by
+//! P=rope_rate,rope_crossing,rope_crossing_time,body_rate,body_crossing,body_crossing_time,
+//!   rot_rate,rot_crossing,rot_crossing_time,while_moving   (1/s, 1/s, s, ..., -)
+//! (body terms apply to every body; BUCKET=rate,crossing,crossing_time then overrides the
+//! bucket's translation). MOVES=0,3 runs only those moves, HOIST=m another hoist length,
+//! REVERSE=1 each move backwards (paying the drag out). Prints the worst time and each move's;
+//! the moves run on their own threads. The shipped `project` preset:
+//!   P=12,85,0.37,7,90,0.23,5.4,70,0.44,0.4 BUCKET=4.8,50,0.67 \
+//!     cargo run --release --example rest_times
+//! and `linear`: P=9,0,0,4,0,0,9,0,0,1 (a crossing time is needed only with a crossing rate).
+use dragline::rig::reference_rig;
+use dragline::settle::maneuver::PAPER_DRAG_M;
+use dragline::settle::{Command, Knot, Phase, Simulator};
+use dragline::statics::StaticOptions;
+fn main() {
+    let p: Vec<f64> = std::env::var("P")
+        .expect("P=ten comma-separated numbers (see the module docs)")
+        .split(',')
+        .map(|x| x.parse().expect("P: numbers"))
+        .collect();
+    assert_eq!(p.len(), 10, "P needs ten numbers");
+    let rig = reference_rig();
+    let mut preset = dragline::settle::find_preset(&rig, None).expect("default preset");
+    for m in preset.ropes.iter_mut() {
+        m.force.rate_per_s = p[0];
+        m.force.crossing_rate_per_s = p[1];
+        m.force.crossing_time_s = p[2];
+    }
+    for m in preset.bodies.iter_mut() {
+        m.force.rate_per_s = p[3];
+        m.force.crossing_rate_per_s = p[4];
+        m.force.crossing_time_s = p[5];
+        m.moment.rate_per_s = p[6];
+        m.moment.crossing_rate_per_s = p[7];
+        m.moment.crossing_time_s = p[8];
+    }
+    preset.while_moving = p[9];
+    // BUCKET=rate,crossing,crossing_time overrides the bucket's translation terms.
+    if let Ok(b) = std::env::var("BUCKET") {
+        let b: Vec<f64> = b
+            .split(',')
+            .map(|x| x.parse().expect("BUCKET: numbers"))
+            .collect();
+        let m = &mut preset.bodies[rig.bucket].force;
+        m.rate_per_s = b[0];
+        m.crossing_rate_per_s = b[1];
+        m.crossing_time_s = b[2];
+    }
+    // HOIST=m changes the hoist length; REVERSE=1 pays the drag out instead (each move backwards).
+    let hoist: f64 = std::env::var("HOIST").map_or(8.001, |h| h.parse().expect("HOIST: metres"));
+    let reverse = std::env::var_os("REVERSE").is_some();
+    // MOVES=3 (or 0,2,...) runs only those moves (0-based).
+    let moves: Vec<usize> = match std::env::var("MOVES") {
+        Ok(m) => m
+            .split(',')
+            .map(|x| x.parse().expect("MOVES: move indices 0-3"))
+            .collect(),
+        Err(_) => (0..PAPER_DRAG_M.len() - 1).collect(),
+    };
+    let res: Vec<f64> = std::thread::scope(|s| {
+        let hs: Vec<_> = moves
+            .iter()
+            .map(|&i| {
+                let rig = rig.clone();
+                let preset = preset.clone();
+                s.spawn(move || {
+                    let (from, to) = if reverse {
+                        (PAPER_DRAG_M[i + 1], PAPER_DRAG_M[i])
+                    } else {
+                        (PAPER_DRAG_M[i], PAPER_DRAG_M[i + 1])
+                    };
+                    let cmd = Command {
+                        hoist_length_m: hoist,
+                        drag_length_m: from,
+                        boom_azimuth_rad: 0.0,
+                        payload: None,
+                    };
+                    let mut sim = Simulator::new(rig, preset, &cmd).expect("simulator");
+                    sim.settle_static(&StaticOptions::default());
+                    let t0 = sim.time_s();
+                    let k = |t: f64, d: f64| Knot {
+                        t_s: t,
+                        hoist_m: hoist,
+                        drag_m: d,
+                        azimuth_rad: 0.0,
+                    };
+                    sim.follow(&[k(0.0, from), k(1.0, to), k(11.0, to)])
+                        .expect("paper move");
+                    loop {
+                        if let Phase::Rest { t_s } = sim.phase() {
+                            return t_s - t0 - 1.0;
+                        }
+                        if sim.time_s() - t0 > 11.0 || !sim.step() {
+                            return 99.0;
+                        }
+                    }
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .map(|h| h.join().expect("move thread"))
+            .collect()
+    });
+    let worst = res.iter().cloned().fold(0.0, f64::max);
+    println!(
+        "{worst:.3} {:?}",
+        res.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>()
+    );
+}
