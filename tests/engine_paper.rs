@@ -84,8 +84,8 @@ fn default_preset_follows_the_paper() {
             h.min_tension_n
         );
     }
-    // The aim: at rest within 3 s of simulated time after each move. Measured 2.94,
-    // 2.27, 2.32, 2.85 s with the project preset (the crossing term; 3.6-6.6 s with linear
+    // The aim: at rest within 3 s of simulated time after each move. Measured 2.86,
+    // 2.25, 2.31, 2.73 s with the project preset (the crossing term; 3.6-6.6 s with linear
     // damping alone, README "Time to rest"). (After the accepted rest the hold goes on at
     // f_T = 0, undamped: a residual just under the bound may beat back above it, and the
     // controller then damps again.)

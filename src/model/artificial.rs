@@ -18,13 +18,14 @@ use super::Vec3;
 use crate::rig::LoadLaw;
 use nalgebra::Matrix3;
 
-/// Crossing weight w ∈ [0, 1] for speed `speed` and real acceleration magnitude `accel`.
-fn crossing_weight(law: &LoadLaw, speed: f64, accel: f64) -> f64 {
+/// Crossing weight w ∈ [0, 1] from the squared speed `speed2` and the squared real
+/// acceleration `accel2` (squares, so no square root on the derivative's hot path).
+fn crossing_weight(law: &LoadLaw, speed2: f64, accel2: f64) -> f64 {
     if law.crossing_rate_per_s == 0.0 {
         return 0.0;
     }
-    let s = speed.powi(8);
-    let q = (accel * law.crossing_time_s).powi(8);
+    let s = speed2.powi(4);
+    let q = (accel2 * law.crossing_time_s * law.crossing_time_s).powi(4);
     if s + q == 0.0 {
         0.0
     } else {
@@ -32,9 +33,9 @@ fn crossing_weight(law: &LoadLaw, speed: f64, accel: f64) -> f64 {
     }
 }
 
-/// Mass-proportional rate (1/s) at this speed and real acceleration.
-fn linear_rate(law: &LoadLaw, speed: f64, accel: f64) -> f64 {
-    law.rate_per_s + law.crossing_rate_per_s * crossing_weight(law, speed, accel)
+/// Mass-proportional rate (1/s) at this squared speed and squared real acceleration.
+fn linear_rate(law: &LoadLaw, speed2: f64, accel2: f64) -> f64 {
+    law.rate_per_s + law.crossing_rate_per_s * crossing_weight(law, speed2, accel2)
 }
 
 /// Artificial force on a point mass `mass_kg` moving at `v` (N) while the real force on it is
@@ -50,7 +51,8 @@ pub fn force(law: &LoadLaw, f_t: f64, mass_kg: f64, v: &Vec3, real_n: &Vec3) -> 
     let quad = (law.factor * speed * speed).clamp(law.min, law.max);
     // The linear terms are separate from the clamp so their decay has no floor;
     // with rates 0 (paper preset) this is exactly §6's form.
-    let lin = linear_rate(law, speed, real_n.norm() / mass_kg) * mass_kg * speed;
+    let accel2 = real_n.norm_squared() / (mass_kg * mass_kg);
+    let lin = linear_rate(law, speed * speed, accel2) * mass_kg * speed;
     -f_t * (quad + lin) / speed * v
 }
 
@@ -71,14 +73,14 @@ pub fn moment(
         return Vec3::zeros();
     }
     let quad = (law.factor * rate * rate).clamp(law.min, law.max);
-    let alpha = if law.crossing_rate_per_s == 0.0 {
+    let alpha2 = if law.crossing_rate_per_s == 0.0 {
         0.0
     } else {
         inertia
             .try_inverse()
-            .map_or(0.0, |inv| (inv * real_nm).norm())
+            .map_or(0.0, |inv| (inv * real_nm).norm_squared())
     };
-    -f_t * (quad / rate * omega + linear_rate(law, rate, alpha) * (inertia * omega))
+    -f_t * (quad / rate * omega + linear_rate(law, rate * rate, alpha2) * (inertia * omega))
 }
 
 #[cfg(test)]
