@@ -10,15 +10,25 @@
 //!     cargo run --release --example rest_times
 //! and `linear`: P=9,0,0,4,0,0,9,0,0,1 (a crossing time is needed only with a crossing rate).
 use dragline::rig::reference_rig;
-use dragline::settle::maneuver::PAPER_DRAG_M;
+use dragline::settle::maneuver::{PAPER_DRAG_M, PAPER_HOIST_M};
 use dragline::settle::{Command, Knot, Phase, Simulator};
 use dragline::statics::StaticOptions;
+/// The comma-separated numbers in environment variable `name`, if it is set.
+fn numbers<T: std::str::FromStr>(name: &str) -> Option<Vec<T>> {
+    let v = std::env::var(name).ok()?;
+    Some(
+        v.split(',')
+            .map(|x| {
+                x.trim()
+                    .parse()
+                    .unwrap_or_else(|_| panic!("{name}: `{x}` is not a number"))
+            })
+            .collect(),
+    )
+}
+
 fn main() {
-    let p: Vec<f64> = std::env::var("P")
-        .expect("P=ten comma-separated numbers (see the module docs)")
-        .split(',')
-        .map(|x| x.parse().expect("P: numbers"))
-        .collect();
+    let p: Vec<f64> = numbers("P").expect("P=ten comma-separated numbers (see the module docs)");
     assert_eq!(p.len(), 10, "P needs ten numbers");
     let rig = reference_rig();
     let mut preset = dragline::settle::find_preset(&rig, None).expect("default preset");
@@ -37,27 +47,19 @@ fn main() {
     }
     preset.while_moving = p[9];
     // BUCKET=rate,crossing,crossing_time overrides the bucket's translation terms.
-    if let Ok(b) = std::env::var("BUCKET") {
-        let b: Vec<f64> = b
-            .split(',')
-            .map(|x| x.parse().expect("BUCKET: numbers"))
-            .collect();
+    if let Some(b) = numbers::<f64>("BUCKET") {
+        assert_eq!(b.len(), 3, "BUCKET needs three numbers");
         let m = &mut preset.bodies[rig.bucket].force;
         m.rate_per_s = b[0];
         m.crossing_rate_per_s = b[1];
         m.crossing_time_s = b[2];
     }
     // HOIST=m changes the hoist length; REVERSE=1 pays the drag out instead (each move backwards).
-    let hoist: f64 = std::env::var("HOIST").map_or(8.001, |h| h.parse().expect("HOIST: metres"));
+    let hoist = numbers::<f64>("HOIST").map_or(PAPER_HOIST_M, |h| h[0]);
     let reverse = std::env::var_os("REVERSE").is_some();
     // MOVES=3 (or 0,2,...) runs only those moves (0-based).
-    let moves: Vec<usize> = match std::env::var("MOVES") {
-        Ok(m) => m
-            .split(',')
-            .map(|x| x.parse().expect("MOVES: move indices 0-3"))
-            .collect(),
-        Err(_) => (0..PAPER_DRAG_M.len() - 1).collect(),
-    };
+    let moves: Vec<usize> =
+        numbers("MOVES").unwrap_or_else(|| (0..PAPER_DRAG_M.len() - 1).collect());
     let res: Vec<f64> = std::thread::scope(|s| {
         let hs: Vec<_> = moves
             .iter()

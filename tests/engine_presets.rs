@@ -2,9 +2,9 @@
 //! lowered to 0 before a state is accepted, so every preset must find the same equilibrium.
 //!
 //! One command of the paper's example (hoist 8.001 m, drag 4.29768 m), settled cold with the
-//! rig's `project` preset (mass-proportional, with the crossing term), the `paper`
-//! preset (Table 3: quadratic with bounds) and a preset built here unlike both (3/s linear plus a quadratic term and bounds on
-//! every member, other ramps). Tolerances among them: bucket CG and reference point 0.1 mm,
+//! rig's `project` preset (mass-proportional, with the crossing term), the `paper` preset
+//! (Table 3: quadratic with bounds) and a preset built here unlike both (3/s linear plus a
+//! quadratic term and bounds on every member, other ramps). Tolerances among them: bucket CG and reference point 0.1 mm,
 //! every body's attitude angles 0.01°, every segment's largest tension 1e-4 relative. The rest
 //! criterion (every residual below 1e-6 of the rig weight, speeds below 1e-4 m/s) settles the
 //! pose to ~1e-6 m and the tensions to ~1e-6 relative, so these bounds leave the settle's own
@@ -35,8 +35,7 @@ fn different_preset(ropes: usize, bodies: usize) -> ArtificialPreset {
             factor: 2.0,
             min: 1e-5,
             max: 50.0,
-            crossing_rate_per_s: 0.0,
-            crossing_time_s: 0.0,
+            ..LoadLaw::NONE
         },
         moment: LoadLaw::NONE,
     };
@@ -46,16 +45,14 @@ fn different_preset(ropes: usize, bodies: usize) -> ArtificialPreset {
             factor: 1.0,
             min: 1e-5,
             max: 200.0,
-            crossing_rate_per_s: 0.0,
-            crossing_time_s: 0.0,
+            ..LoadLaw::NONE
         },
         moment: LoadLaw {
             rate_per_s: 3.0,
             factor: 0.01,
             min: 1e-6,
             max: 5.0,
-            crossing_rate_per_s: 0.0,
-            crossing_time_s: 0.0,
+            ..LoadLaw::NONE
         },
     };
     ArtificialPreset {
@@ -121,7 +118,6 @@ fn presets_agree(names: &[&str]) {
             _ => find_preset(&rig, Some(n)).expect("preset of the reference rig"),
         })
         .collect();
-    let presets_first = presets[0].clone();
     let results: Vec<(SettleReport, Pose)> = std::thread::scope(|s| {
         let handles: Vec<_> = presets
             .into_iter()
@@ -147,7 +143,7 @@ fn presets_agree(names: &[&str]) {
     }
     // The independent static solution of the same command (src/statics, confirmed by the rest
     // check), compared like another preset.
-    let mut sim = Simulator::new(rig, presets_first, &command()).expect("valid command");
+    let mut sim = Simulator::with_preset_name(rig, None, &command()).expect("valid command");
     let r = sim.settle_static(&StaticOptions::default());
     assert!(r.converged, "static solve: {r:?}");
     let mut poses: Vec<(String, Pose)> = results

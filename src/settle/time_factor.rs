@@ -163,6 +163,10 @@ impl TimeFactor {
                     if x < 1.0 {
                         return self.f_t;
                     }
+                    // Fresh clocks: a damping phase cut short by a new command must not leave
+                    // its calm or still time to the next one.
+                    self.calm_since_s = None;
+                    self.still_since_s = None;
                     Phase::Damping { t0_s: t }
                 }
                 Phase::Damping { t0_s } => {
@@ -179,8 +183,6 @@ impl TimeFactor {
                     if !calm && !stuck && t - t0_s < MAX_DAMPING_S {
                         return self.f_t;
                     }
-                    self.calm_since_s = None;
-                    self.still_since_s = None;
                     Phase::RampDown { t0_s: t }
                 }
                 Phase::RampDown { t0_s } => {
@@ -199,20 +201,13 @@ impl TimeFactor {
                 }
                 Phase::Check { t0_s } => {
                     self.f_t = 0.0;
-                    if Self::quiet(m, spec, 1.0) {
-                        let since = *self.quiet_since_s.get_or_insert(t);
-                        if t - since >= spec.rest_hold_s {
-                            Phase::Rest { t_s: t }
-                        } else {
-                            return 0.0;
-                        }
+                    let quiet = Self::quiet(m, spec, 1.0);
+                    if held(&mut self.quiet_since_s, quiet, t, spec.rest_hold_s) {
+                        Phase::Rest { t_s: t }
+                    } else if !quiet && self.active && t - t0_s > MAX_CHECK_S {
+                        Phase::RampUp { t0_s: t, from: 0.0 }
                     } else {
-                        self.quiet_since_s = None;
-                        if self.active && t - t0_s > MAX_CHECK_S {
-                            Phase::RampUp { t0_s: t, from: 0.0 }
-                        } else {
-                            return 0.0;
-                        }
+                        return 0.0;
                     }
                 }
                 Phase::Rest { .. } => {
@@ -242,5 +237,59 @@ impl TimeFactor {
     /// Whether the state has been accepted as at rest.
     pub fn at_rest(&self) -> bool {
         matches!(self.phase, Phase::Rest { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rig::reference_rig;
+
+    fn motion(speed: f64) -> Motion {
+        Motion {
+            max_speed_m_s: speed,
+            ..Motion::default()
+        }
+    }
+
+    /// A damping phase cut short by a new command while the state was quiet must not hand its
+    /// quiet time to the next damping phase: one quiet instant there is not CALM_S of calm.
+    #[test]
+    fn a_new_command_restarts_the_calm_clock() {
+        let rig = reference_rig();
+        let preset = rig.preset("project").expect("project preset").clone();
+        let spec = rig.settle;
+        let mut tf = TimeFactor::new(&preset);
+        let (quiet, busy) = (motion(0.0), motion(1.0));
+        let step = 0.01;
+        let mut t = 0.0;
+        // Through the ramp up into damping, then quiet for 0.03 s (< CALM_S).
+        while !matches!(tf.phase, Phase::Damping { .. }) {
+            tf.update(t, false, &busy, &spec);
+            t += step;
+        }
+        for _ in 0..3 {
+            tf.update(t, false, &quiet, &spec);
+            t += step;
+        }
+        assert!(matches!(tf.phase, Phase::Damping { .. }), "{:?}", tf.phase);
+        // A new command (a small one: quiet again as soon as the ropes hold): reeling, then
+        // the next ramp up; the update that enters damping is its first quiet instant, which
+        // does not end it.
+        tf.restart();
+        tf.update(t, true, &busy, &spec);
+        t += 1.0;
+        while matches!(tf.phase, Phase::Moving | Phase::RampUp { .. }) {
+            tf.update(t, false, &quiet, &spec);
+            t += step;
+        }
+        assert!(matches!(tf.phase, Phase::Damping { .. }), "{:?}", tf.phase);
+        // CALM_S of quiet does.
+        let t_end = t + CALM_S + 1e-9;
+        while t < t_end {
+            t += step;
+            tf.update(t, false, &quiet, &spec);
+        }
+        assert!(!matches!(tf.phase, Phase::Damping { .. }), "{:?}", tf.phase);
     }
 }
