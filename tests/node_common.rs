@@ -348,6 +348,20 @@ impl Peer {
     }
 }
 
+/// Waits until `client` has discovered the service, then a second more: `wait_for_service`
+/// only sees the server from our side, and the server may not yet have matched our reply
+/// reader; a (volatile) reply written before that is lost and the call never returns.
+pub async fn service_ready<Q, P>(client: &ros2_client::Client<Q, P>, peer: &Peer, timeout: Duration)
+where
+    Q: ros2_client::Message + 'static,
+    P: ros2_client::Message + 'static,
+{
+    tokio::time::timeout(timeout, client.wait_for_service(&peer.node))
+        .await
+        .unwrap_or_else(|_| panic!("service not discovered within {timeout:?}"));
+    tokio::time::sleep(Duration::from_secs(1)).await;
+}
+
 /// Publishes, retrying a would-block.
 pub async fn publish<M: serde::Serialize + Clone>(p: &Publisher<M>, msg: M) {
     for _ in 0..50 {

@@ -922,9 +922,7 @@ async fn azimuth_and_full_commands_are_recorded_as_sent() {
             dragline::node::interface::SERVICE_QOS.ros2_client(),
         )
         .expect("set_parameters client");
-    tokio::time::timeout(t, set.wait_for_service(&peer.node))
-        .await
-        .expect("set_parameters service");
+    service_ready(&set, &peer, t).await;
     let reply = tokio::time::timeout(
         t,
         set.async_call_service(SetParametersRequest {

@@ -237,9 +237,9 @@ async fn parameters_are_listed_and_set_through_the_standard_services() {
             qos,
         )
         .expect("set client");
-    within("list_parameters service", list.wait_for_service(&peer.node)).await;
-    within("set_parameters service", set.wait_for_service(&peer.node)).await;
-    within("get_parameters service", get.wait_for_service(&peer.node)).await;
+    service_ready(&list, &peer, T).await;
+    service_ready(&set, &peer, T).await;
+    service_ready(&get, &peer, T).await;
 
     let names = within(
         "list_parameters",

@@ -93,9 +93,7 @@ async fn sigterm_while_answering_a_service_request() {
             SERVICE_QOS.ros2_client(),
         )
         .expect("client");
-    tokio::time::timeout(Duration::from_secs(30), client.wait_for_service(&peer.node))
-        .await
-        .expect("service available");
+    service_ready(&client, &peer, Duration::from_secs(30)).await;
     // A long question: the hoist 1.5 m out takes ~10 s of simulated reeling.
     client
         .async_send_request(SettleRequest {
