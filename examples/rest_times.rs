@@ -9,6 +9,9 @@
 //!   P=12,85,0.37,7,90,0.23,5.4,70,0.44,0.4 BUCKET=4.8,50,0.67 \
 //!     cargo run --release --example rest_times
 //! and `linear`: P=9,0,0,4,0,0,9,0,0,1 (a crossing time is needed only with a crossing rate).
+//! PRESET=name starts from that preset of the rig instead (P and BUCKET then optional), e.g.
+//! the Table 3 preset as shipped: PRESET=paper cargo run --release --example rest_times.
+//! A move not at rest within its 10 s hold prints 99.
 use dragline::rig::reference_rig;
 use dragline::settle::maneuver::{PAPER_DRAG_M, PAPER_HOIST_M};
 use dragline::settle::{Command, Knot, Phase, Simulator};
@@ -27,11 +30,9 @@ fn numbers<T: std::str::FromStr>(name: &str) -> Option<Vec<T>> {
     )
 }
 
-fn main() {
-    let p: Vec<f64> = numbers("P").expect("P=ten comma-separated numbers (see the module docs)");
+/// Replace every member's rates by P's ten numbers (module docs).
+fn set_rates(preset: &mut dragline::rig::ArtificialPreset, p: &[f64]) {
     assert_eq!(p.len(), 10, "P needs ten numbers");
-    let rig = reference_rig();
-    let mut preset = dragline::settle::find_preset(&rig, None).expect("default preset");
     for m in preset.ropes.iter_mut() {
         m.force.rate_per_s = p[0];
         m.force.crossing_rate_per_s = p[1];
@@ -46,6 +47,19 @@ fn main() {
         m.moment.crossing_time_s = p[8];
     }
     preset.while_moving = p[9];
+}
+
+fn main() {
+    let rig = reference_rig();
+    let name = std::env::var("PRESET").ok();
+    let mut preset = dragline::settle::find_preset(&rig, name.as_deref()).expect("preset");
+    match numbers::<f64>("P") {
+        Some(p) => set_rates(&mut preset, &p),
+        None => assert!(
+            name.is_some(),
+            "P=ten comma-separated numbers, or PRESET=name"
+        ),
+    }
     // BUCKET=rate,crossing,crossing_time overrides the bucket's translation terms.
     if let Some(b) = numbers::<f64>("BUCKET") {
         assert_eq!(b.len(), 3, "BUCKET needs three numbers");
