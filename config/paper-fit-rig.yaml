@@ -303,11 +303,13 @@ artificial_loads_paper:
     max_moment: 15.99865       # 11.8 ft*lb
     min_moment: 0.0       # 0 ft*lb
   # [T3] prints 0.4032 (left) vs 0.403 (right) drag-chain force factor; kept verbatim.
-  # Figure 5's shape; the paper prints no durations. f_T is lowered once nothing has moved for
-  # 0.2 s (the floors above hold the bucket up to 2e-3 of the weight off its equilibrium), then
-  # over 5 s geometrically (f_T = 1e-4^(t/5 s), then 0), so the friction floor falls by the same
-  # fraction every second and the stuck bucket creeps after it onto its equilibrium.
-  time_factor: {ramp_up: 0.3, ramp_down: 5.0, ramp_down_shape: exponential, while_moving: 0.0}   # s, s, -, -
+  # Figure 5's shape; the paper prints no durations. The floors above would hold the bucket up
+  # to 2e-3 of the weight off its equilibrium and, lowered later, let it go as a swing its
+  # pitching (no rotational floor) barely damps; so f_T is lowered from the start: `tracking`
+  # keeps the largest floor at 0.7 of the recent peak residual (none can hold the state off
+  # balance, each swing is braked as it passes) and sets f_T to 0 once the floors are under
+  # half the rest tolerance; ramp_down is the longest this may take.
+  time_factor: {ramp_up: 0.3, ramp_down: 10.0, ramp_down_shape: tracking, while_moving: 0.0}   # s, s, -, -
 
 # The project's preset (the default): mass-proportional linear damping (|F| = rate * m * |v|,
 # rates in 1/s) on every particle and body, inertia-proportional on body rotation, plus a

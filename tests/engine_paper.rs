@@ -95,14 +95,13 @@ fn default_preset_follows_the_paper() {
     }
 }
 
-/// The paper's headline, at the resolution its Table 3 preset reaches: before each 10 s hold
-/// ends the bucket is within 1.5 mm and 0.2 deg of the equilibrium with Table 3's loads, and
-/// without artificial loads it is still swinging (off by more than 3 mm or 0.3 deg, and not at
-/// rest by the strict criterion). Table 3's friction floors (0.168 N on the bucket, 2e-3 of the
-/// rig weight) hold the bucket off the strict 1e-6 residual until f_T is lowered; the preset's
-/// geometric release (f_T = 1e-4^(t/5 s)) lets it creep onto the strict rest before the last
-/// three holds end (8.30, 7.88, 7.43 s), not the first, where the bucket sticks 2e-3 of the
-/// weight off and the release sets it swinging (reported, not hidden: see README).
+/// The paper's headline: with its Table 3 preset the bucket is at rest (the strict criterion,
+/// f_T = 0) before each 10 s hold ends, on the equilibrium the project preset finds (0.1 mm,
+/// 0.01 deg), and without artificial loads it is still swinging (off by more than 3 mm or
+/// 0.3 deg, and not at rest). Table 3's friction floors (0.168 N on the bucket, 2e-3 of the rig
+/// weight) would hold the bucket off its equilibrium at f_T = 1; the preset's `tracking`
+/// release lowers f_T with the residual so no floor outlasts the swing it brakes (measured
+/// 8.55, 7.64, 7.55, 7.73 s; README "What is still weak").
 #[test]
 fn table3_settles_within_the_hold_and_no_load_does_not() {
     let (s0, reference) = run(None);
@@ -123,9 +122,11 @@ fn table3_settles_within_the_hold_and_no_load_does_not() {
         let an = (n.carry_deg - r.carry_deg).abs();
         println!("drag {:.4} m: Table 3 off by {dp:.2e} m, {ap:.3} deg; none off by {dn:.2e} m, {an:.3} deg", r.drag_m);
         assert!(
-            dp < 1.5e-3 && ap < 0.2,
-            "Table 3 not settled at the end of the hold: {dp} m, {ap} deg"
+            dp < 1e-4 && ap < 0.01,
+            "Table 3 off the equilibrium at the end of the hold: {dp} m, {ap} deg"
         );
+        let t = p.time_to_rest_s.expect("Table 3 at rest within the hold");
+        assert!(t < 10.0, "Table 3 time to rest after the move {t} s");
         assert!(
             dn > 3e-3 || an > 0.3,
             "no-load case settled, contrary to the paper: {dn} m, {an} deg"
@@ -135,10 +136,4 @@ fn table3_settles_within_the_hold_and_no_load_does_not() {
             "no-load case at rest"
         );
     }
-    let strict: Vec<bool> = paper.iter().map(|h| h.time_to_rest_s.is_some()).collect();
-    assert_eq!(
-        strict,
-        [false, true, true, true],
-        "which holds reach the strict rest with Table 3"
-    );
 }

@@ -10,13 +10,13 @@
 //! pose to ~1e-6 m and the tensions to ~1e-6 relative, so these bounds leave the settle's own
 //! scatter far below them and catch any load that survives at rest.
 //!
-//! The `paper` preset reaches the strict rest too, later (24.4 s simulated): with f_T = 1 its
-//! dry-friction floors (0.168 N on the bucket, 2.2e-3 of the weight) hold the bucket still short
-//! of equilibrium; the damping phase ends once nothing moves, and the preset's geometric
-//! ramp-down lowers the floors slowly enough for the bucket to creep onto the equilibrium. (With
-//! a plain 0.3 s smooth ramp, as before, it was let go at once, swung with only the ropes' own
-//! damping and never reached rest in the rig's 60 s.) Every pose is also compared with the
-//! independent static solution of the same command.
+//! The `paper` preset reaches the strict rest too, later (12.0 s simulated): its dry-friction
+//! floors (0.168 N on the bucket, 2.2e-3 of the weight) would hold the bucket short of
+//! equilibrium at f_T = 1, so its `tracking` release keeps the largest floor under the residual
+//! it brakes and lowers f_T with it. (With a plain 0.3 s smooth ramp after the damping phase, as
+//! once, the stuck bucket was let go at once, swung with only the ropes' own damping and never
+//! reached rest in the rig's 60 s; with a geometric 5 s release it took 24.4 s.) Every pose is
+//! also compared with the independent static solution of the same command.
 
 use dragline::model::Pose;
 use dragline::rig::{reference_rig, ArtificialPreset, LoadLaw, MemberLoads, RampShape};
@@ -174,8 +174,8 @@ fn presets_agree(names: &[&str]) {
     assert!(d_t < 1e-4, "largest tensions differ by {d_t} relative");
 }
 
-/// The rig's `project` preset, the paper's Table 3 preset (24.4 s simulated to the strict
-/// rest: its friction floors hold the bucket until f_T's geometric release lets it creep on) and
+/// The rig's `project` preset, the paper's Table 3 preset (12.0 s simulated to the strict rest:
+/// its friction floors are lowered with the residual they brake) and
 /// a different one built here find the same equilibrium, and it is the static solution's.
 #[test]
 fn every_preset_finds_the_static_equilibrium() {

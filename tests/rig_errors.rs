@@ -719,7 +719,7 @@ fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
         .all(|m| m.force.crossing_rate_per_s == 0.0 && m.moment.crossing_rate_per_s == 0.0));
     assert_eq!(
         rig.preset("paper").expect("paper").ramp_down_shape,
-        RampShape::Exponential
+        RampShape::Tracking
     );
     assert_eq!(
         project.ramp_down_shape,
@@ -742,13 +742,34 @@ fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
         "{msg}"
     );
 
-    let shape = "ramp_down_shape: exponential,";
+    let shape = "ramp_down_shape: tracking,";
     assert!(REFERENCE_RIG_YAML.contains(shape));
     let bad = REFERENCE_RIG_YAML.replace(shape, "ramp_down_shape: linear,");
     let msg = parse_rig(&bad).expect_err("unknown shape").to_string();
     assert!(
         msg.contains("artificial_loads_paper.time_factor.ramp_down_shape")
-            && msg.contains("`linear` is not a ramp shape"),
+            && msg.contains("`linear` is not a ramp shape (smooth, exponential or tracking)"),
+        "{msg}"
+    );
+    let exponential = REFERENCE_RIG_YAML.replace(shape, "ramp_down_shape: exponential,");
+    let rig = parse_rig(&exponential).expect("the exponential shape parses");
+    assert_eq!(
+        rig.preset("paper").expect("paper").ramp_down_shape,
+        RampShape::Exponential
+    );
+    // Tracking follows the dry-friction floors: a preset without one is refused.
+    let project_tf = "time_factor: {ramp_up: 0.05, ramp_down: 0.05, while_moving: 0.4}";
+    assert!(REFERENCE_RIG_YAML.contains(project_tf));
+    let unfloored = REFERENCE_RIG_YAML.replace(
+        project_tf,
+        "time_factor: {ramp_up: 0.05, ramp_down: 0.05, ramp_down_shape: tracking, while_moving: 0.4}",
+    );
+    let msg = parse_rig(&unfloored)
+        .expect_err("tracking without a floor")
+        .to_string();
+    assert!(
+        msg.contains("artificial_loads_project.time_factor.ramp_down_shape")
+            && msg.contains("no rope or body of this preset has one"),
         "{msg}"
     );
 }

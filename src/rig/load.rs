@@ -621,11 +621,13 @@ fn parse_presets(
                         ramp_down_shape = match c.node().str()? {
                             "smooth" => RampShape::Smooth,
                             "exponential" => RampShape::Exponential,
+                            "tracking" => RampShape::Tracking,
                             other => {
                                 return Err(RigError::Invalid {
                                     field: c.path.clone(),
                                     problem: format!(
-                                        "`{other}` is not a ramp shape (smooth or exponential)"
+                                        "`{other}` is not a ramp shape (smooth, exponential or \
+                                         tracking)"
                                     ),
                                 })
                             }
@@ -663,6 +665,15 @@ fn parse_presets(
             return Err(RigError::Invalid {
                 field: join(&c.path, "time_factor.while_moving"),
                 problem: "must be within [0, 1]".into(),
+            });
+        }
+        let floored = ropes_l.iter().chain(&bodies_l).any(|m| m.force.min > 0.0);
+        if ramp_down_shape == RampShape::Tracking && !floored {
+            return Err(RigError::Invalid {
+                field: join(&c.path, "time_factor.ramp_down_shape"),
+                problem: "`tracking` follows the dry-friction floors, but no rope or body of \
+                          this preset has one (a min_force above 0): use smooth or exponential"
+                    .into(),
             });
         }
         presets.push(ArtificialPreset {

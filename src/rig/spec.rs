@@ -156,7 +156,7 @@ pub struct ArtificialPreset {
     pub ramp_up_s: f64,
     /// Time to lower f_T from 1 to 0 before the state is checked (s).
     pub ramp_down_s: f64,
-    /// How f_T falls over `ramp_down_s`.
+    /// How f_T falls over `ramp_down_s` (for [`RampShape::Tracking`], at most that long).
     pub ramp_down_shape: RampShape,
     /// f_T while the ropes are reeling (0 in the paper).
     pub while_moving: f64,
@@ -172,6 +172,12 @@ pub enum RampShape {
     /// (f_T·min) then falls by the same fraction per second all the way down, slowly enough for
     /// a stuck mass to creep after it onto its equilibrium instead of being let go at once.
     Exponential,
+    /// Feedback for presets with a dry-friction floor: f_T is set so that the largest floor
+    /// stays a fixed fraction under the recent peak of the force residual, so the floors never
+    /// hold the state off its equilibrium but brake every swing as it passes; f_T falls as the
+    /// residual does, and is set to 0 once the floors are under half the rest tolerance (or
+    /// after `ramp_down_s`, the longest this may take).
+    Tracking,
 }
 
 impl ArtificialPreset {

@@ -360,8 +360,9 @@ impl Simulator {
             }
         }
         let moving = self.schedule.moving(self.t_s);
+        let weight_n = self.sys.total_weight(&self.sc);
         self.ctl
-            .update(self.t_s, moving, &self.motion, &self.rig.settle);
+            .update(self.t_s, moving, &self.motion, &self.rig.settle, weight_n);
         true
     }
 

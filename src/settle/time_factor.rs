@@ -4,7 +4,8 @@
 //! they hold, stays at 1 until the state has been quiet for a moment (or, with a dry-friction
 //! floor, until nothing has moved for a moment: the state is stuck), falls to 0 along the
 //! preset's ramp shape, and only then is the state checked for rest. If it is not at rest
-//! within a short while, f_T is raised again.
+//! within a short while, f_T is raised again. The `tracking` shape skips the wait at 1: f_T
+//! follows the force residual down (see [`TRACKING_GAIN`]).
 
 use crate::model::Motion;
 use crate::rig::{ArtificialPreset, RampShape, SettleSpec};
@@ -49,6 +50,20 @@ pub const CALM_S: f64 = 0.05;
 pub const EXPONENTIAL_RAMP_END: f64 = 1e-4;
 /// With a dry-friction floor, how long nothing may move before f_T is lowered (s).
 pub const STUCK_S: f64 = 0.2;
+/// Tracking shape: the largest floor (f_T·min over every member) is held at this fraction of
+/// the recent peak residual. Under 1, so no floor can hold the state where the residual peaks
+/// (dry friction that sticks leaves the mass off its equilibrium by up to the floor, 2e-3 of
+/// the weight with Table 3, and lets it go later as an undamped swing); near 1, so each swing
+/// is braked hard as it passes. 0.6-0.8 all work on the paper's moves (0.7 chosen).
+pub const TRACKING_GAIN: f64 = 0.7;
+/// Tracking shape: decay time of the residual's peak hold (s). The residual of a swing passes
+/// through zero twice a period; the hold keeps f_T from following it down there. 0.6 s on the
+/// reference rig's slowest swing (about 1.6 s period): 0.3 s lets f_T drop at each zero,
+/// 1 s keeps it up long after the swing has decayed.
+pub const TRACKING_PEAK_S: f64 = 0.6;
+/// Tracking shape: f_T is set to 0 once the largest floor is under this fraction of the rest
+/// residual tolerance, too weak to hold anything the rest check would see.
+pub const TRACKING_END: f64 = 0.5;
 
 /// The f_T controller.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -66,6 +81,11 @@ pub struct TimeFactor {
     still_since_s: Option<f64>,
     calm_since_s: Option<f64>,
     ramp_down_shape: RampShape,
+    /// Largest dry-friction floor on any force of the preset (N).
+    floor_n: f64,
+    /// Tracking shape: peak hold of the force residual and the time it was last updated (s).
+    peak_residual: f64,
+    peak_t_s: f64,
 }
 
 /// C¹ smooth step from 0 to 1 over x ∈ [0, 1].
@@ -82,14 +102,6 @@ fn held(since: &mut Option<f64>, cond: bool, t: f64, hold_s: f64) -> bool {
     } else {
         *since = None;
         false
-    }
-}
-
-/// f_T at fraction `x` ∈ [0, 1) of the ramp down.
-fn ramp_down(shape: RampShape, x: f64) -> f64 {
-    match shape {
-        RampShape::Smooth => 1.0 - smooth(x),
-        RampShape::Exponential => EXPONENTIAL_RAMP_END.powf(x.clamp(0.0, 1.0)),
     }
 }
 
@@ -115,6 +127,14 @@ impl TimeFactor {
             still_since_s: None,
             calm_since_s: None,
             ramp_down_shape: preset.ramp_down_shape,
+            floor_n: preset
+                .ropes
+                .iter()
+                .chain(&preset.bodies)
+                .map(|m| m.force.min)
+                .fold(0.0, f64::max),
+            peak_residual: 0.0,
+            peak_t_s: 0.0,
         }
     }
 
@@ -138,8 +158,29 @@ impl TimeFactor {
             && m.net_force_residual < k * spec.rest_force_residual
     }
 
-    /// Update with the state at time `t` (its motion) and return f_T for the next step.
-    pub fn update(&mut self, t: f64, moving: bool, m: &Motion, spec: &SettleSpec) -> f64 {
+    /// Tracking f_T at time `t` (s) for motion `m` of a rig weighing `weight_n` (N): the
+    /// largest floor at [`TRACKING_GAIN`] of the residual's peak hold, at most 1. `None` once
+    /// that floor is under [`TRACKING_END`] of the rest tolerance.
+    fn tracking(&mut self, t: f64, m: &Motion, spec: &SettleSpec, weight_n: f64) -> Option<f64> {
+        let decay = (-(t - self.peak_t_s) / TRACKING_PEAK_S).exp();
+        self.peak_residual = m.force_residual.max(self.peak_residual * decay);
+        self.peak_t_s = t;
+        // The floor that follows, relative to the weight like the residual.
+        let floor = TRACKING_GAIN * self.peak_residual;
+        let f_t = (floor * weight_n / self.floor_n).min(1.0);
+        (f_t * self.floor_n / weight_n >= TRACKING_END * spec.rest_force_residual).then_some(f_t)
+    }
+
+    /// Update with the state at time `t` (its motion; the rig weighs `weight_n`, N) and return
+    /// f_T for the next step.
+    pub fn update(
+        &mut self,
+        t: f64,
+        moving: bool,
+        m: &Motion,
+        spec: &SettleSpec,
+        weight_n: f64,
+    ) -> f64 {
         if moving {
             self.phase = Phase::Moving;
             self.quiet_since_s = None;
@@ -167,7 +208,13 @@ impl TimeFactor {
                     // its calm or still time to the next one.
                     self.calm_since_s = None;
                     self.still_since_s = None;
-                    Phase::Damping { t0_s: t }
+                    if self.ramp_down_shape == RampShape::Tracking {
+                        self.peak_residual = 0.0;
+                        self.peak_t_s = t;
+                        Phase::RampDown { t0_s: t }
+                    } else {
+                        Phase::Damping { t0_s: t }
+                    }
                 }
                 Phase::Damping { t0_s } => {
                     self.f_t = 1.0;
@@ -191,9 +238,18 @@ impl TimeFactor {
                     } else {
                         1.0
                     };
-                    self.f_t = ramp_down(self.ramp_down_shape, x);
-                    if x < 1.0 {
-                        return self.f_t;
+                    let next = match self.ramp_down_shape {
+                        RampShape::Smooth => (x < 1.0).then(|| 1.0 - smooth(x)),
+                        RampShape::Exponential => {
+                            (x < 1.0).then(|| EXPONENTIAL_RAMP_END.powf(x.max(0.0)))
+                        }
+                        RampShape::Tracking => {
+                            self.tracking(t, m, spec, weight_n).filter(|_| x < 1.0)
+                        }
+                    };
+                    if let Some(f_t) = next {
+                        self.f_t = f_t;
+                        return f_t;
                     }
                     self.f_t = 0.0;
                     self.quiet_since_s = None;
@@ -265,11 +321,11 @@ mod tests {
         let mut t = 0.0;
         // Through the ramp up into damping, then quiet for 0.03 s (< CALM_S).
         while !matches!(tf.phase, Phase::Damping { .. }) {
-            tf.update(t, false, &busy, &spec);
+            tf.update(t, false, &busy, &spec, 1.0);
             t += step;
         }
         for _ in 0..3 {
-            tf.update(t, false, &quiet, &spec);
+            tf.update(t, false, &quiet, &spec, 1.0);
             t += step;
         }
         assert!(matches!(tf.phase, Phase::Damping { .. }), "{:?}", tf.phase);
@@ -277,10 +333,10 @@ mod tests {
         // the next ramp up; the update that enters damping is its first quiet instant, which
         // does not end it.
         tf.restart();
-        tf.update(t, true, &busy, &spec);
+        tf.update(t, true, &busy, &spec, 1.0);
         t += 1.0;
         while matches!(tf.phase, Phase::Moving | Phase::RampUp { .. }) {
-            tf.update(t, false, &quiet, &spec);
+            tf.update(t, false, &quiet, &spec, 1.0);
             t += step;
         }
         assert!(matches!(tf.phase, Phase::Damping { .. }), "{:?}", tf.phase);
@@ -288,8 +344,75 @@ mod tests {
         let t_end = t + CALM_S + 1e-9;
         while t < t_end {
             t += step;
-            tf.update(t, false, &quiet, &spec);
+            tf.update(t, false, &quiet, &spec, 1.0);
         }
         assert!(!matches!(tf.phase, Phase::Damping { .. }), "{:?}", tf.phase);
+    }
+
+    /// The tracking release: straight from the ramp up to following the residual, the largest
+    /// floor at TRACKING_GAIN of the peak-held residual (f_T at most 1), the peak decaying over
+    /// TRACKING_PEAK_S (so a residual passing through zero does not drop f_T), and f_T cut to 0
+    /// once the floor is under TRACKING_END of the rest tolerance, then the rest check.
+    #[test]
+    fn tracking_follows_the_peak_residual_down_to_zero() {
+        let rig = reference_rig();
+        let preset = rig.preset("paper").expect("paper preset").clone();
+        assert_eq!(preset.ramp_down_shape, RampShape::Tracking);
+        let spec = rig.settle;
+        let weight = 200.0; // N
+        let step = 0.01;
+        let residual = |r: f64| Motion {
+            max_speed_m_s: 1.0,
+            force_residual: r,
+            ..Motion::default()
+        };
+        // Through the ramp up at a steady residual `r`: the time and f_T on entering the
+        // release.
+        let enter = |tf: &mut TimeFactor, r: f64| {
+            let mut t = 0.0;
+            let mut f = tf.update(t, true, &residual(r), &spec, weight);
+            while matches!(tf.phase, Phase::Moving | Phase::RampUp { .. }) {
+                t += step;
+                f = tf.update(t, false, &residual(r), &spec, weight);
+            }
+            assert!(matches!(tf.phase, Phase::RampDown { .. }), "{:?}", tf.phase);
+            (t, f)
+        };
+        // A residual whose floor needs more than f_T = 1: f_T stays at 1.
+        let mut tf = TimeFactor::new(&preset);
+        let floor = tf.floor_n;
+        assert!(floor > 0.0);
+        assert_eq!(enter(&mut tf, 1.0).1, 1.0);
+        // A small residual r0: f_T = GAIN·r0·W / floor at once.
+        let mut tf = TimeFactor::new(&preset);
+        let r0 = 0.2 * floor / weight;
+        let (mut t, f0) = enter(&mut tf, r0);
+        assert!(
+            (f0 - TRACKING_GAIN * r0 * weight / floor).abs() < 1e-12,
+            "{f0}"
+        );
+        // The residual through zero: f_T follows the decaying peak, not the residual.
+        t += 0.1;
+        let f1 = tf.update(t, false, &residual(0.0), &spec, weight);
+        let expected = f0 * (-0.1 / TRACKING_PEAK_S).exp();
+        assert!((f1 - expected).abs() < 1e-12, "{f1} vs {expected}");
+        // Quiet from here: f_T never rises, and is 0 (the rest check) once the floor is
+        // under TRACKING_END of the rest tolerance.
+        let t1 = t;
+        let mut last = f1;
+        while matches!(tf.phase, Phase::RampDown { .. }) {
+            t += step;
+            let f = tf.update(t, false, &motion(0.0), &spec, weight);
+            assert!(f <= last, "f_T rose while quiet: {last} then {f}");
+            last = f;
+        }
+        assert_eq!(last, 0.0);
+        assert!(matches!(tf.phase, Phase::Check { .. }), "{:?}", tf.phase);
+        let f_end = TRACKING_END * spec.rest_force_residual * weight / floor;
+        let t_end = t1 + TRACKING_PEAK_S * (f1 / f_end).ln();
+        assert!(
+            t >= t_end - 1e-9 && t < t_end + step + 1e-9,
+            "ended at {t} s, expected {t_end} s"
+        );
     }
 }
