@@ -120,7 +120,7 @@ fn table3_settles_within_the_hold_and_no_load_does_not() {
         let ap = (p.carry_deg - r.carry_deg).abs();
         let dn = dist(n);
         let an = (n.carry_deg - r.carry_deg).abs();
-        println!("drag {:.4} m: Table 3 off by {dp:.2e} m, {ap:.3} deg; none off by {dn:.2e} m, {an:.3} deg", r.drag_m);
+        println!("drag {:.4} m: Table 3 off by {dp:.2e} m, {ap:.2e} deg; none off by {dn:.2e} m, {an:.3} deg", r.drag_m);
         assert!(
             dp < 1e-4 && ap < 0.01,
             "Table 3 off the equilibrium at the end of the hold: {dp} m, {ap} deg"

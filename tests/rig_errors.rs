@@ -696,8 +696,19 @@ fn every_single_line_deletion_of_the_reference_rig_is_an_error_or_a_valid_rig() 
     }
 }
 
-/// The crossing term needs its time scale, and an unknown ramp-down shape is refused; both name
-/// the field. The reference rig states both, and the project preset's values are read.
+/// The reference rig with `line` replaced by `edited` is refused with an error naming `field`
+/// and saying `problem`.
+fn refused_edit(line: &str, edited: &str, field: &str, problem: &str) {
+    assert!(REFERENCE_RIG_YAML.contains(line), "{line}");
+    let msg = parse_rig(&REFERENCE_RIG_YAML.replace(line, edited))
+        .expect_err(edited)
+        .to_string();
+    assert!(msg.contains(field) && msg.contains(problem), "{msg}");
+}
+
+/// The crossing term needs its time scale, an unknown ramp-down shape is refused, and so is
+/// `tracking` on a preset with no dry-friction floor; each names the field. The reference rig
+/// states the values, and the project preset's are read.
 #[test]
 fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
     let rig = parse_rig(REFERENCE_RIG_YAML).expect("the reference rig parses");
@@ -727,29 +738,18 @@ fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
         "the default shape"
     );
 
-    let default_line =
-        "default: {damping_rate: 12.0, crossing_damping_rate: 85.0, crossing_time: 0.37}";
-    assert!(REFERENCE_RIG_YAML.contains(default_line));
-    let no_time = REFERENCE_RIG_YAML.replace(
-        default_line,
+    refused_edit(
+        "default: {damping_rate: 12.0, crossing_damping_rate: 85.0, crossing_time: 0.37}",
         "default: {damping_rate: 12.0, crossing_damping_rate: 85.0}",
+        "artificial_loads_project.default.crossing_time",
+        "positive",
     );
-    let msg = parse_rig(&no_time)
-        .expect_err("crossing rate without its time")
-        .to_string();
-    assert!(
-        msg.contains("artificial_loads_project.default.crossing_time") && msg.contains("positive"),
-        "{msg}"
-    );
-
     let shape = "ramp_down_shape: tracking,";
-    assert!(REFERENCE_RIG_YAML.contains(shape));
-    let bad = REFERENCE_RIG_YAML.replace(shape, "ramp_down_shape: linear,");
-    let msg = parse_rig(&bad).expect_err("unknown shape").to_string();
-    assert!(
-        msg.contains("artificial_loads_paper.time_factor.ramp_down_shape")
-            && msg.contains("`linear` is not a ramp shape (smooth, exponential or tracking)"),
-        "{msg}"
+    refused_edit(
+        shape,
+        "ramp_down_shape: linear,",
+        "artificial_loads_paper.time_factor.ramp_down_shape",
+        "`linear` is not a ramp shape (smooth, exponential or tracking)",
     );
     let exponential = REFERENCE_RIG_YAML.replace(shape, "ramp_down_shape: exponential,");
     let rig = parse_rig(&exponential).expect("the exponential shape parses");
@@ -758,18 +758,10 @@ fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
         RampShape::Exponential
     );
     // Tracking follows the dry-friction floors: a preset without one is refused.
-    let project_tf = "time_factor: {ramp_up: 0.05, ramp_down: 0.05, while_moving: 0.4}";
-    assert!(REFERENCE_RIG_YAML.contains(project_tf));
-    let unfloored = REFERENCE_RIG_YAML.replace(
-        project_tf,
+    refused_edit(
+        "time_factor: {ramp_up: 0.05, ramp_down: 0.05, while_moving: 0.4}",
         "time_factor: {ramp_up: 0.05, ramp_down: 0.05, ramp_down_shape: tracking, while_moving: 0.4}",
-    );
-    let msg = parse_rig(&unfloored)
-        .expect_err("tracking without a floor")
-        .to_string();
-    assert!(
-        msg.contains("artificial_loads_project.time_factor.ramp_down_shape")
-            && msg.contains("no rope or body of this preset has one"),
-        "{msg}"
+        "artificial_loads_project.time_factor.ramp_down_shape",
+        "no rope or body of this preset has one",
     );
 }
