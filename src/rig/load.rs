@@ -667,16 +667,7 @@ fn parse_presets(
                 problem: "must be within [0, 1]".into(),
             });
         }
-        let floored = ropes_l.iter().chain(&bodies_l).any(|m| m.force.min > 0.0);
-        if ramp_down_shape == RampShape::Tracking && !floored {
-            return Err(RigError::Invalid {
-                field: join(&c.path, "time_factor.ramp_down_shape"),
-                problem: "`tracking` follows the dry-friction floors, but no rope or body of \
-                          this preset has one (a min_force above 0): use smooth or exponential"
-                    .into(),
-            });
-        }
-        presets.push(ArtificialPreset {
+        let preset = ArtificialPreset {
             name: name.to_string(),
             ropes: ropes_l,
             bodies: bodies_l,
@@ -684,7 +675,16 @@ fn parse_presets(
             ramp_down_s: time.1,
             ramp_down_shape,
             while_moving: time.2,
-        });
+        };
+        if ramp_down_shape == RampShape::Tracking && preset.largest_force_floor_n() <= 0.0 {
+            return Err(RigError::Invalid {
+                field: join(&c.path, "time_factor.ramp_down_shape"),
+                problem: "`tracking` follows the dry-friction floors, but no rope or body of \
+                          this preset has one (a min_force above 0): use smooth or exponential"
+                    .into(),
+            });
+        }
+        presets.push(preset);
     }
     Ok(presets)
 }

@@ -193,6 +193,15 @@ impl ArtificialPreset {
             while_moving: 0.0,
         }
     }
+
+    /// The largest dry-friction floor (`min`) on any rope's or body's force (N); 0 if none.
+    pub fn largest_force_floor_n(&self) -> f64 {
+        self.ropes
+            .iter()
+            .chain(&self.bodies)
+            .map(|m| m.force.min)
+            .fold(0.0, f64::max)
+    }
 }
 
 impl MemberLoads {

@@ -127,12 +127,7 @@ impl TimeFactor {
             still_since_s: None,
             calm_since_s: None,
             ramp_down_shape: preset.ramp_down_shape,
-            floor_n: preset
-                .ropes
-                .iter()
-                .chain(&preset.bodies)
-                .map(|m| m.force.min)
-                .fold(0.0, f64::max),
+            floor_n: preset.largest_force_floor_n(),
             peak_residual: 0.0,
             peak_t_s: 0.0,
         }
