@@ -3,7 +3,7 @@
 
 use super::fit::Fitted;
 use super::params::{file_entries, Parameter};
-use crate::rig::{parse_rig, RigError, RigSpec};
+use crate::rig::{parse_rig, segment_name, RigError, RigSpec};
 
 /// Indentation and key of a `key:` line, if it is one.
 fn key_of(line: &str) -> Option<(usize, &str)> {
@@ -18,6 +18,7 @@ fn key_of(line: &str) -> Option<(usize, &str)> {
 }
 
 /// Index of the line holding the key path `path` (block mappings, as rig files are written).
+/// Keys compare as segment names, so `ropes.left_drag_chain` finds a file's `drag_chain_left`.
 fn find(lines: &[String], path: &[String]) -> Option<usize> {
     let mut stack: Vec<(usize, String)> = Vec::new();
     for (i, line) in lines.iter().enumerate() {
@@ -28,7 +29,8 @@ fn find(lines: &[String], path: &[String]) -> Option<usize> {
             stack.pop();
         }
         stack.push((indent, key.to_string()));
-        if stack.len() == path.len() && stack.iter().zip(path).all(|((_, k), p)| k == p) {
+        let same = |k: &str, p: &str| segment_name(k) == segment_name(p);
+        if stack.len() == path.len() && stack.iter().zip(path).all(|((_, k), p)| same(k, p)) {
             return Some(i);
         }
     }
@@ -188,6 +190,14 @@ mod tests {
         );
         assert_eq!(find(&lines, &p(&["machine", "hoist_reel_offset"])), Some(2));
         assert_eq!(find(&lines, &p(&["bodies", "arch"])), None);
+        let old_names: Vec<String> = ["ropes:", "  drag_chain_left:", "    length: 0.59"]
+            .iter()
+            .map(|x| x.to_string())
+            .collect();
+        assert_eq!(
+            find(&old_names, &p(&["ropes", "left_drag_chain", "length"])),
+            Some(2)
+        );
         assert_eq!(
             rewrite(&lines[1], &[(Some(2), 3.5, "m"), (Some(0), 1.5, "m")]).as_deref(),
             Some("  boom_point: [1.5000000, 0.0, 3.5000000]   # fitted by dragline calibrate (m); before: [1.0, 0.0, 3.0]  old")

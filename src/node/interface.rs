@@ -127,47 +127,9 @@ impl Qos {
     }
 }
 
-/// The ROS name of a rig segment: a side suffix moves to the front (`drag_chain_left` →
-/// `left_drag_chain`, `upper_hoist_chain_right` → `right_upper_hoist_chain`), other names are
-/// kept. This is the name in `tension/<segment>`, in `state` and in the markers.
-pub fn segment_name(rig_name: &str) -> String {
-    for side in ["left", "right"] {
-        if let Some(stem) = rig_name.strip_suffix(&format!("_{side}")) {
-            return format!("{side}_{stem}");
-        }
-    }
-    rig_name.to_owned()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn segment_names_put_the_side_first() {
-        assert_eq!(segment_name("drag_chain_left"), "left_drag_chain");
-        assert_eq!(
-            segment_name("upper_hoist_chain_right"),
-            "right_upper_hoist_chain"
-        );
-        assert_eq!(segment_name("hoist_rope"), "hoist_rope");
-        let rig = crate::rig::reference_rig();
-        let names: Vec<String> = rig.ropes.iter().map(|r| segment_name(&r.name)).collect();
-        for n in [
-            "hoist_rope",
-            "drag_rope",
-            "dump_rope",
-            "left_drag_chain",
-            "right_drag_chain",
-            "left_upper_hoist_chain",
-            "right_upper_hoist_chain",
-            "left_lower_hoist_chain",
-            "right_lower_hoist_chain",
-        ] {
-            assert!(names.iter().any(|x| x == n), "{n} not in {names:?}");
-        }
-        assert_eq!(names.len(), 9);
-    }
 
     #[test]
     fn qos_profiles_match_ros2_defaults() {

@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 use crate::model::Pose;
 use crate::node::error::NodeError;
 use crate::node::events::InputEvent;
-use crate::node::interface::{self, segment_name, Qos, LATCHED_QOS, ROSOUT_QOS, STREAM_QOS};
+use crate::node::interface::{self, Qos, LATCHED_QOS, ROSOUT_QOS, STREAM_QOS};
 use crate::node::msgs::{
     DiagnosticArray, DiagnosticStatus, EquilibriumState, Float64, Header, Log, MarkerArray,
     PoseStamped, TFMessage, Time,
@@ -92,7 +92,7 @@ impl Outputs {
         let s = read(settings);
         let mut tensions = BTreeMap::new();
         for r in &s.rig.ropes {
-            let n = segment_name(&r.name);
+            let n = r.name.clone();
             let topic = format!("{}{n}", interface::TENSION_PREFIX);
             tensions.insert(n, create(node, resolver, &topic, LATCHED_QOS, tap)?);
         }

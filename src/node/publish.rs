@@ -6,7 +6,6 @@
 use nalgebra::{Quaternion as NQuaternion, UnitQuaternion, Vector3 as NVector3};
 
 use crate::model::{BodyPose as ModelBodyPose, Pose as ModelPose};
-use crate::node::interface::segment_name;
 use crate::node::msgs::{
     BodyPose, ColorRGBA, Command as CommandMsg, DiagnosticStatus, EquilibriumState, Header,
     KeyValue, Marker, MarkerArray, Point, Pose, PoseStamped, Quaternion, SegmentTension,
@@ -124,7 +123,7 @@ pub fn state(
             .segments
             .iter()
             .map(|s| SegmentTension {
-                name: segment_name(&s.name),
+                name: s.name.clone(),
                 tension_start: s.tension_start_n,
                 tension_end: s.tension_end_n,
                 tension_max: s.tension_max_n,
@@ -147,7 +146,7 @@ pub fn bucket_pose(pose: &ModelPose, settings: &Settings, stamp: Time) -> PoseSt
 pub fn tensions(pose: &ModelPose) -> Vec<(String, f64)> {
     pose.segments
         .iter()
-        .map(|s| (segment_name(&s.name), s.tension_max_n))
+        .map(|s| (s.name.clone(), s.tension_max_n))
         .collect()
 }
 
@@ -216,7 +215,7 @@ pub fn markers(pose: &ModelPose, rig: &RigSpec, settings: &Settings, stamp: Time
             },
             color,
             points: s.polyline_m.iter().map(point).collect(),
-            text: segment_name(&s.name),
+            text: s.name.clone(),
             ..marker("ropes", i as i32, Marker::LINE_STRIP, settings, stamp)
         });
     }

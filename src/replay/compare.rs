@@ -144,14 +144,9 @@ fn within(deviation: f64, tolerance: f64) -> bool {
     deviation <= tolerance
 }
 
-/// Compares the recorded values with a replayed pose. `segment_name` maps the rig's segment
-/// names to the ROS names the node publishes (`drag_chain_left` → `left_drag_chain`).
-pub fn compare(
-    recorded: &RecordedValues,
-    replayed: &Pose,
-    tol: &Tolerances,
-    segment_name: impl Fn(&str) -> String,
-) -> Comparison {
+/// Compares the recorded values with a replayed pose (segments matched by name: the rig's
+/// names are the names the node publishes, see `rig::names`).
+pub fn compare(recorded: &RecordedValues, replayed: &Pose, tol: &Tolerances) -> Comparison {
     let mut out = Comparison {
         checks: Vec::new(),
         max_position_m: 0.0,
@@ -196,12 +191,7 @@ pub fn compare(
             });
         }
     }
-    let find = |name: &str| {
-        replayed
-            .segments
-            .iter()
-            .find(|s| segment_name(&s.name) == name)
-    };
+    let find = |name: &str| replayed.segments.iter().find(|s| s.name == name);
     let tension = |out: &mut Comparison, quantity: String, rec: f64, rep: f64| {
         let d = (rec - rep).abs();
         let t = tol.tension_n(rec);
@@ -259,7 +249,6 @@ fn nan_max(a: f64, b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::node::interface::segment_name;
     use crate::settle::Simulator;
 
     fn pose() -> Pose {
@@ -281,7 +270,7 @@ mod tests {
                 .segments
                 .iter()
                 .map(|s| RecordedSegment {
-                    name: segment_name(&s.name),
+                    name: s.name.clone(),
                     tension_start_n: s.tension_start_n,
                     tension_end_n: s.tension_end_n,
                     tension_max_n: s.tension_max_n,
@@ -290,7 +279,7 @@ mod tests {
             topic_tensions: p
                 .segments
                 .iter()
-                .map(|s| (segment_name(&s.name), s.tension_max_n))
+                .map(|s| (s.name.clone(), s.tension_max_n))
                 .collect(),
         }
     }
@@ -298,7 +287,7 @@ mod tests {
     #[test]
     fn identical_values_match_with_zero_deviation() {
         let p = pose();
-        let c = compare(&recorded_from(&p), &p, &Tolerances::default(), segment_name);
+        let c = compare(&recorded_from(&p), &p, &Tolerances::default());
         assert!(c.matches(), "{:?}", c.failures().collect::<Vec<_>>());
         assert_eq!(c.checks.len(), 2 + 2 + 9 * 3 + 9);
         assert_eq!(c.max_position_m, 0.0);
@@ -316,15 +305,15 @@ mod tests {
         let mut q = p.bucket.reference_point_m;
         q[0] += 1.01 * tol.position_m;
         r.pose_position_m = Some(q);
-        let c = compare(&r, &p, &tol, segment_name);
+        let c = compare(&r, &p, &tol);
         let bad: Vec<&str> = c.failures().map(|x| x.quantity.as_str()).collect();
         assert_eq!(bad, ["bucket_pose.position"]);
 
         let mut r = base.clone();
         r.topic_carry_angle_rad = Some(p.carry_angle_rad + 0.99 * tol.carry_angle_rad);
-        assert!(compare(&r, &p, &tol, segment_name).matches());
+        assert!(compare(&r, &p, &tol).matches());
         r.topic_carry_angle_rad = Some(p.carry_angle_rad + 1.01 * tol.carry_angle_rad);
-        let c = compare(&r, &p, &tol, segment_name);
+        let c = compare(&r, &p, &tol);
         assert_eq!(
             c.failures()
                 .map(|x| x.quantity.as_str())
@@ -335,13 +324,13 @@ mod tests {
         let mut r = base.clone();
         let t = r.topic_tensions[0].1;
         r.topic_tensions[0].1 = t + 1.01 * tol.tension_n(t);
-        let c = compare(&r, &p, &tol, segment_name);
+        let c = compare(&r, &p, &tol);
         assert_eq!(c.failures().count(), 1);
         assert!(c.max_tension_rel > tol.tension_rel);
 
         let mut r = base;
         r.state_carry_angle_rad = Some(f64::NAN);
-        let c = compare(&r, &p, &tol, segment_name);
+        let c = compare(&r, &p, &tol);
         assert!(!c.matches(), "NaN never matches");
         assert!(c.max_carry_angle_deg.is_nan());
     }
@@ -351,7 +340,7 @@ mod tests {
         let p = pose();
         let mut r = recorded_from(&p);
         r.topic_tensions.push(("tail_rope".into(), 1.0));
-        let c = compare(&r, &p, &Tolerances::default(), segment_name);
+        let c = compare(&r, &p, &Tolerances::default());
         assert!(!c.matches());
         assert_eq!(c.missing_segments, ["tail_rope"]);
     }

@@ -12,7 +12,6 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::node::interface::segment_name;
 use crate::replay::bag::RecordedAnswer;
 use crate::replay::compare::{compare, Comparison, Tolerances};
 use crate::replay::plan::{Plan, Step};
@@ -203,7 +202,7 @@ fn judge(r: &mut SettleResult, pose: &crate::model::Pose, command: &Command, tol
     };
     match (rec.converged, r.replayed_converged) {
         (true, true) => {
-            let c = compare(&rec.values, pose, tol, segment_name);
+            let c = compare(&rec.values, pose, tol);
             r.verdict = if c.matches() {
                 Verdict::Match
             } else {

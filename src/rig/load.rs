@@ -1,6 +1,7 @@
 //! Read and validate a rig file (`dragline-rig/1` YAML, SI units) into a `RigSpec`.
 
 use super::error::RigError;
+use super::names::segment_name;
 use super::spec::*;
 use super::yaml::{join, Child, Node};
 use nalgebra::Matrix3;
@@ -346,9 +347,23 @@ fn parse_ropes(
     machine: &MachineSpec,
     bodies: &[BodySpec],
 ) -> Result<Vec<RopeSpec>, RigError> {
-    let mut out = Vec::new();
-    for (name, c) in r.node().entries()? {
+    let mut out: Vec<RopeSpec> = Vec::new();
+    let mut keys: Vec<String> = Vec::new();
+    for (key, c) in r.node().entries()? {
         let n = c.node();
+        // One name per segment: `drag_chain_left` is read as `left_drag_chain` (rig::names).
+        let name = segment_name(&key).into_owned();
+        if let Some(twin) = out.iter().position(|o| o.name == name) {
+            return Err(RigError::Invalid {
+                field: c.path.clone(),
+                problem: format!(
+                    "is the segment `{}` again (both read as `{name}`: a side suffix is read \
+                     as a side prefix); remove one of the two",
+                    keys[twin]
+                ),
+            });
+        }
+        keys.push(key.clone());
         let (from, from_text) = parse_anchor(&n.req("from")?, machine, bodies)?;
         let (to, to_text) = parse_anchor(&n.req("to")?, machine, bodies)?;
         if from == to {
@@ -638,7 +653,7 @@ fn parse_presets(
                 _ => {}
             }
             let loads = parse_member(&mc.node())?;
-            if let Some(i) = ropes.iter().position(|r| r.name == member) {
+            if let Some(i) = ropes.iter().position(|r| r.name == segment_name(&member)) {
                 rope_loads[i] = Some(loads);
             } else if let Some(i) = bodies.iter().position(|b| b.name == member) {
                 body_loads[i] = Some(loads);

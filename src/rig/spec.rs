@@ -295,6 +295,7 @@ impl RigSpec {
 
     /// Index of a rope by name.
     pub fn rope_index(&self, name: &str) -> Option<usize> {
+        let name = super::names::segment_name(name);
         self.ropes.iter().position(|r| r.name == name)
     }
 
