@@ -487,6 +487,70 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     for (got, want) in carry_deg.iter().zip([-66.3, -50.3, -33.5, -20.1, -9.2]) {
         assert!((got - want).abs() < 0.15, "carry angles {carry_deg:?}");
     }
+
+    // Foxglove's own libraries decode every message of the same file, with the same values.
+    if prereq::foxglove_js("node_record") {
+        let fox = foxglove_decode(&files[0], &["/dragline/state", "/dragline/carry_angle"]);
+        assert_eq!(fox["profile"], "ros2");
+        assert_eq!(fox["complete"], true, "Foxglove's reader stopped early");
+        let topics = fox["topics"].as_object().expect("topics");
+        let ours = by_topic(&bag);
+        assert_eq!(
+            topics.keys().collect::<BTreeSet<_>>(),
+            ours.keys().collect::<BTreeSet<_>>()
+        );
+        for (topic, t) in topics {
+            assert_eq!(t["failed"], 0, "{topic}: {}", t["error"]);
+            assert_eq!(
+                t["decoded"].as_u64(),
+                Some(ours[topic].len() as u64),
+                "{topic}"
+            );
+        }
+        // The last state and carry angle, field for field, as the Python reader decoded them.
+        for topic in ["/dragline/state", "/dragline/carry_angle"] {
+            let theirs = &fox["last"][topic];
+            let ours = &ours[topic].last().expect("a message")["value"];
+            assert!(same_json(theirs, ours), "{topic}:\n{theirs}\nvs\n{ours}");
+        }
+    }
+}
+
+/// Equal JSON, numbers compared as f64 (JavaScript writes 1.0 as `1`).
+fn same_json(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => x.as_f64() == y.as_f64(),
+        (Value::Array(x), Value::Array(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same_json(p, q))
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| same_json(v, w)))
+        }
+        _ => a == b,
+    }
+}
+
+/// tests/js/foxglove_decode.mjs's JSON for `file`: per topic the messages Foxglove's libraries
+/// decoded and failed, and the last decoded message of each of `show`.
+fn foxglove_decode(file: &Path, show: &[&str]) -> Value {
+    let script = format!(
+        "{}/tests/js/foxglove_decode.mjs",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = Command::new("node")
+        .arg(&script)
+        .arg(file)
+        .args(show)
+        .output()
+        .expect("node runs");
+    assert!(
+        out.status.success(),
+        "foxglove_decode.mjs failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("decoder JSON")
 }
 
 #[test]

@@ -108,3 +108,27 @@ pub fn python_missing(why: &str, pip: &str) -> bool {
         &format!("Install it with pip install {pip} ({VENV_HINT})"),
     )
 }
+
+/// `true` when Node.js and Foxglove's libraries in tests/js (`@mcap/core`, `@mcap/support`,
+/// `@foxglove/rosmsg`, `@foxglove/rosmsg2-serialization`) are there; otherwise [`cannot_run`].
+pub fn foxglove_js(test: &str) -> bool {
+    let node = Command::new("node")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    let libs = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/js/node_modules/@foxglove/rosmsg2-serialization")
+        .is_dir();
+    if node && libs {
+        return true;
+    }
+    let what = if node {
+        "Foxglove's libraries are not installed in tests/js/node_modules"
+    } else {
+        "Node.js (node) is not on PATH"
+    };
+    cannot_run(
+        &format!("{test}: {what}"),
+        "Install them with npm ci --prefix tests/js (.ci/run does; Node.js 20 or later)",
+    )
+}

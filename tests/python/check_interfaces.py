@@ -8,7 +8,7 @@ Used by tests/msg_definitions.rs. Input (argv[1], JSON, written by the Rust test
 
 For every type this script
   * parses every part of its rosbag2-style definition() text with rosidl_adapter.parser
-    (root text, then one part per "MSG: pkg/msg/Type" after a line of 80 '='), and checks that the
+    (root text, then one part per "MSG: pkg/Type" after a line of 80 '='), and checks that the
     definition is self-contained (every nested type it mentions has a part);
   * for dragline_msgs types, parses the package's own msg/*.msg and srv/*.srv files instead of
     trusting the embedded text, and checks the embedded text is the file's text;
@@ -260,8 +260,10 @@ def main():
         for part_name, text in split_definition(t["definition"]):
             pname = part_name or name
             ppkg, pshort = short_name(pname)
-            if part_name is not None and "/msg/" not in part_name:
-                errors.append(f"dependency header 'MSG: {part_name}' is not of the form pkg/msg/Type")
+            # rosbag2 spells a dependency as the field does (pkg/Type), and Foxglove's
+            # @foxglove/rosmsg finds a field's type only under that exact name.
+            if part_name is not None and part_name.count("/") != 1:
+                errors.append(f"dependency header 'MSG: {part_name}' is not of the form pkg/Type")
             try:
                 spec = P.parse_message_string(ppkg, pshort, text)
             except Exception as e:  # noqa: BLE001
@@ -299,8 +301,8 @@ def main():
                 if key in seen:
                     continue
                 seen.add(key)
-                if f"{ft.pkg_name}/msg/{ft.type}" not in parts:
-                    errors.append(f"definition lacks nested type {ft.pkg_name}/msg/{ft.type}")
+                if key not in parts:
+                    errors.append(f"definition lacks nested type {key}")
                 if key in specs:
                     walk(specs[key], seen)
         walk(root_spec, set())

@@ -8,7 +8,8 @@
 //!   `rosidl_adapter` by `tests/msg_definitions.rs`);
 //! - [`RosType::definition`]: the rosbag2 `ros2msg` text: the type's `.msg` text, then for each
 //!   nested type (depth first, sorted by name, each once) a newline, a line of exactly 80 `=`, a
-//!   line `MSG: pkg/msg/Dep`, and that type's text.
+//!   line `MSG: pkg/Dep` (the name as the fields spell it, as rosbag2 writes it), and that
+//!   type's text.
 //!
 //! The standard types' `.msg` texts are embedded from `defs/` (copied from ros2/common_interfaces,
 //! ros2/rcl_interfaces and ros2/geometry2); the `dragline_msgs` texts come straight from the
@@ -130,31 +131,35 @@ impl TypeInfo {
     }
 }
 
-/// The line rosbag2 puts before each nested definition: exactly 80 `=`.
-pub const DEFINITION_SEPARATOR: &str =
-    "================================================================================";
+/// A dependency's name as rosbag2 writes it after `MSG: `: as a `.msg` field spells the type,
+/// `pkg/Type` (`std_msgs/msg/Header` → `std_msgs/Header`). rosbag2 takes the names from the
+/// fields' text, and Foxglove's `@foxglove/rosmsg` looks a field's type up by exactly that name.
+pub fn field_spelling(type_name: &str) -> String {
+    type_name.replacen("/msg/", "/", 1)
+}
 
 /// rosbag2's `LocalMessageDefinitionSource::get_full_text` for `ros2msg`: the root text, then
-/// depth first over each type's dependencies in name order, every type once.
+/// depth first over each type's dependencies in name order, every type once, each after the
+/// separator and `MSG: pkg/Type` ([`crate::record::definition_text`]).
 pub fn full_definition(root: &TypeInfo) -> String {
-    fn append(t: &TypeInfo, seen: &mut BTreeSet<&'static str>, out: &mut String) {
-        out.push_str(t.msg_text);
+    fn append(
+        t: &TypeInfo,
+        seen: &mut BTreeSet<&'static str>,
+        out: &mut Vec<(String, &'static str)>,
+    ) {
         let mut deps = (t.nested)();
-        deps.sort_by_key(|d| d.type_name);
+        deps.sort_by_key(|d| field_spelling(d.type_name));
         for d in deps {
             if seen.insert(d.type_name) {
-                out.push('\n');
-                out.push_str(DEFINITION_SEPARATOR);
-                out.push_str("\nMSG: ");
-                out.push_str(d.type_name);
-                out.push('\n');
+                out.push((field_spelling(d.type_name), d.msg_text));
                 append(&d, seen, out);
             }
         }
     }
-    let mut out = String::new();
-    append(root, &mut BTreeSet::new(), &mut out);
-    out
+    let mut nested = Vec::new();
+    append(root, &mut BTreeSet::new(), &mut nested);
+    let pairs: Vec<(&str, &str)> = nested.iter().map(|(n, t)| (n.as_str(), *t)).collect();
+    crate::record::definition_text(root.msg_text, &pairs)
 }
 
 /// Field types that may contain message types: implemented for primitives (nothing), for
@@ -317,12 +322,14 @@ mod tests {
             "geometry_msgs/msg/Quaternion",
         ] {
             assert_eq!(
-                d.matches(&format!("\nMSG: {dep}\n")).count(),
+                d.matches(&format!("\nMSG: {}\n", field_spelling(dep)))
+                    .count(),
                 1,
                 "{dep} in\n{d}"
             );
         }
-        assert_eq!(d.lines().filter(|l| *l == DEFINITION_SEPARATOR).count(), 5);
+        let separator = crate::record::DEFINITION_SEPARATOR;
+        assert_eq!(d.lines().filter(|l| *l == separator).count(), 5);
     }
 
     #[test]
