@@ -347,7 +347,7 @@ fn bad_input_is_a_clear_error_with_exit_2() {
                 "hoist_m,drag_m,carry_angle_deg\n8.0,4.4,-50\n50,4.4,-50\n",
             ),
             arch,
-            vec!["line 3", "hoist_length = 50", "[7.2, 10.4]"],
+            vec!["far.csv: line 3: hoist_m 50 m is outside [7.2, 10.4] m"],
         ),
         (
             paper_csv().to_string(),

@@ -353,7 +353,7 @@ fn feet_and_metres_lists_and_ranges_give_the_same_points() {
 #[test]
 fn bad_input_exits_2_naming_the_argument() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let cases: [(&[&str], &[&str]); 11] = [
+    let cases: [(&[&str], &[&str]); 12] = [
         (
             &["--hoist", "31ft", "--drag", "11ft:15ft:0"],
             &["--drag", "step", "positive"],
@@ -393,7 +393,11 @@ fn bad_input_exits_2_naming_the_argument() {
         ),
         (
             &["--hoist", "100", "--drag", "12ft"],
-            &["hoist_length", "outside what the rig can reach"],
+            &["--hoist 100 is outside [7.2, 10.4] m"],
+        ),
+        (
+            &["--hoist", "31ft", "--drag", "11:15:0.5"],
+            &["--drag 11 is outside [1.2, 6.1] m; did you mean 11ft (3.3528 m)?"],
         ),
     ];
     for (args, words) in cases {

@@ -1,7 +1,7 @@
 //! The real `dragline settle` binary on bad input: every malformed rig of `tests/data/bad-rigs/`
 //! (`--rig FILE`), unreadable rig paths, and NaN, infinite, negative, out-of-range or unparsable
 //! `--hoist`, `--drag`, `--azimuth` and `--payload-mass`. The contract: exit code 2, a one-line
-//! `error: ...` on stderr that names the offending field, and never a panic.
+//! `error: ...` on stderr that names the offending flag (or the rig file first), and never a panic.
 #![cfg(feature = "cli")]
 
 use dragline::rig::{load_rig_file, RigError};
@@ -89,9 +89,15 @@ fn every_bad_rig_file_is_refused_with_one_line_naming_the_field() {
             1,
             "{name}: not one line:\n{stderr}"
         );
+        let lead = format!("error: --rig {file}: ");
         assert!(
-            stderr.contains(&expected.to_string()),
-            "{name}: stderr lacks the reader's message `{expected}`:\n{stderr}"
+            stderr.starts_with(&lead),
+            "{name}: stderr does not start with `{lead}`:\n{stderr}"
+        );
+        assert!(
+            stderr.contains(&expected.problem()),
+            "{name}: stderr lacks the reader's message `{}`:\n{stderr}",
+            expected.problem()
         );
         if let Some(field) = field_of(&expected) {
             assert!(
@@ -113,41 +119,46 @@ fn an_unreadable_rig_path_is_refused_naming_the_path() {
         let p = path.to_str().expect("UTF-8 path");
         let out = settle(&[&GOOD[..], &["--rig", p]].concat());
         let stderr = refused(&out, p);
-        assert!(stderr.contains(p), "does not name {p}:\n{stderr}");
+        assert!(
+            stderr.starts_with(&format!("error: --rig {p}: cannot read it: ")),
+            "does not start with the path {p}:\n{stderr}"
+        );
         assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     }
 }
 
-/// Arguments after `settle`, the field the error must name, and what else it must say.
+/// Arguments after `settle`, the flag the error must name, and what else it must say.
 #[rustfmt::skip]
 const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
-    (&["--hoist", "nan", "--drag", "4.6"], "hoist_length", &["NaN"]),
-    (&["--hoist", "inf", "--drag", "4.6"], "hoist_length", &["inf", "finite"]),
-    (&["--hoist", "-inf", "--drag", "4.6"], "hoist_length", &["-inf", "finite"]),
-    (&["--hoist", "-1", "--drag", "4.6"], "hoist_length", &["-1", "[7.2, 10.4]"]),
-    (&["--hoist=-8", "--drag", "4.6"], "hoist_length", &["-8", "negative"]),
-    (&["--hoist", "7", "--drag", "4.6"], "hoist_length", &["= 7", "[7.2, 10.4]"]),
-    (&["--hoist", "100", "--drag", "4.6"], "hoist_length", &["= 100", "[7.2, 10.4]"]),
-    (&["--hoist", "8", "--drag", "NaN"], "drag_length", &["NaN"]),
-    (&["--hoist", "8", "--drag", "-inf"], "drag_length", &["-inf"]),
-    (&["--hoist", "8", "--drag", "-4.6"], "drag_length", &["-4.6", "[1.2, 6.1]"]),
-    (&["--hoist", "8", "--drag", "0.5"], "drag_length", &["= 0.5", "[1.2, 6.1]"]),
-    (&["--hoist", "8", "--drag", "6.5"], "drag_length", &["= 6.5", "[1.2, 6.1]"]),
-    (&["--hoist", "8", "--drag", "100ft"], "drag_length", &["= 30.48", "[1.2, 6.1]"]),
-    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "NaN"], "boom_azimuth", &["NaN"]),
-    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "inf"], "boom_azimuth", &["inf"]),
-    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "-4"], "boom_azimuth", &["-4", "3.14159265"]),
-    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "7"], "boom_azimuth", &["= 7", "3.14159265"]),
-    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "400deg"], "boom_azimuth", &["3.14159265"]),
-    (&["--hoist", "8", "--drag", "4.6", "--payload-mass=-3"], "payload_mass", &["-3", "[0, 20]"]),
-    (&["--hoist", "8", "--drag", "4.6", "--payload-mass", "nan"], "payload_mass", &["NaN"]),
-    (&["--hoist", "8", "--drag", "4.6", "--payload-mass", "25"], "payload_mass",
-        &["25", "[0, 20]"]),
+    (&["--hoist", "nan", "--drag", "4.6"], "--hoist", &["NaN"]),
+    (&["--hoist", "inf", "--drag", "4.6"], "--hoist", &["inf", "finite"]),
+    (&["--hoist", "-inf", "--drag", "4.6"], "--hoist", &["-inf", "finite"]),
+    (&["--hoist", "-1", "--drag", "4.6"], "--hoist", &["-1 ", "[7.2, 10.4]"]),
+    (&["--hoist=-8", "--drag", "4.6"], "--hoist", &["-8 ", "negative"]),
+    (&["--hoist", "7", "--drag", "4.6"], "--hoist", &["--hoist 7 ", "[7.2, 10.4] m"]),
+    (&["--hoist", "100", "--drag", "4.6"], "--hoist", &["--hoist 100 ", "[7.2, 10.4] m"]),
+    (&["--hoist", "8", "--drag", "NaN"], "--drag", &["NaN"]),
+    (&["--hoist", "8", "--drag", "-inf"], "--drag", &["-inf"]),
+    (&["--hoist", "8", "--drag", "-4.6"], "--drag", &["-4.6 ", "[1.2, 6.1]"]),
+    (&["--hoist", "8", "--drag", "0.5"], "--drag", &["--drag 0.5 ", "[1.2, 6.1] m"]),
+    (&["--hoist", "8", "--drag", "6.5"], "--drag", &["--drag 6.5 ", "[1.2, 6.1] m"]),
+    (&["--hoist", "8", "--drag", "100ft"], "--drag", &["--drag 100ft (30.48 m)", "[1.2, 6.1]"]),
+    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "NaN"], "--azimuth", &["NaN"]),
+    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "inf"], "--azimuth", &["inf"]),
+    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "-4"], "--azimuth", &["-4 ", "3.14159265"]),
+    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "7"], "--azimuth", &["--azimuth 7 ", "3.14159265"]),
+    (&["--hoist", "8", "--drag", "4.6", "--azimuth", "400deg"], "--azimuth", &["400deg (", "3.14159265"]),
+    (&["--hoist", "8", "--drag", "4.6", "--payload-mass=-3"], "--payload-mass", &["-3 ", "[0, 20]"]),
+    (&["--hoist", "8", "--drag", "4.6", "--payload-mass", "nan"], "--payload-mass", &["NaN"]),
+    (&["--hoist", "8", "--drag", "4.6", "--payload-mass", "25"], "--payload-mass",
+        &["25 ", "[0, 20] kg"]),
+    (&["--hoist", "8", "--drag", "4.6", "--payload-mass", "5", "--payload-cg", "0,0,30"],
+        "--payload-cg", &["30 ", "payload_cg.z", "within 10 m"]),
 ];
 
 #[test]
-fn bad_command_values_are_refused_with_one_line_naming_the_field() {
-    for (args, field, needles) in BAD_VALUES {
+fn bad_command_values_are_refused_with_one_line_naming_the_flag() {
+    for (args, flag, needles) in BAD_VALUES {
         let what = args.join(" ");
         let stderr = refused(&settle(args), &what);
         assert_eq!(
@@ -156,8 +167,8 @@ fn bad_command_values_are_refused_with_one_line_naming_the_field() {
             "{what}: not one line:\n{stderr}"
         );
         assert!(
-            stderr.contains(field),
-            "{what}: does not name {field}:\n{stderr}"
+            stderr.starts_with(&format!("error: {flag} ")),
+            "{what}: does not start with {flag}:\n{stderr}"
         );
         for needle in *needles {
             assert!(
@@ -166,6 +177,73 @@ fn bad_command_values_are_refused_with_one_line_naming_the_field() {
             );
         }
     }
+}
+
+/// A bare number outside the range that fits in the other unit: the message suggests it.
+#[test]
+fn a_bare_number_that_fits_in_the_other_unit_is_suggested() {
+    #[rustfmt::skip]
+    let cases: &[(&[&str], &str)] = &[
+        (&["--hoist", "26.25", "--drag", "4.6"],
+            "--hoist 26.25 is outside [7.2, 10.4] m; did you mean 26.25ft (8.001 m)?"),
+        (&["--hoist", "8", "--drag", "15.1"], "did you mean 15.1ft (4.6025 m)?"),
+        (&["--hoist", "8", "--drag", "4.6", "--azimuth", "15"], "rad; did you mean 15deg?"),
+        (&["--hoist", "8", "--drag", "4.6", "--azimuth", "15"], "error: --azimuth 15 is outside ["),
+    ];
+    for (args, says) in cases {
+        let what = args.join(" ");
+        let stderr = refused(&settle(args), &what);
+        assert!(stderr.contains(says), "{what}: lacks {says:?}:\n{stderr}");
+    }
+    // No suggestion when the value carried a unit, or the other reading does not fit either.
+    for args in [
+        &["--hoist", "26.25m", "--drag", "4.6"][..],
+        &["--hoist", "100", "--drag", "4.6"][..],
+        &["--hoist", "8", "--drag", "4.6", "--azimuth", "400deg"][..],
+    ] {
+        let what = args.join(" ");
+        let stderr = refused(&settle(args), &what);
+        assert!(!stderr.contains("did you mean"), "{what}:\n{stderr}");
+    }
+}
+
+/// `--help` lists every preset the embedded rig has, and `none`; an unknown one lists them too.
+#[test]
+fn presets_are_listed_in_help_and_for_an_unknown_name() {
+    let rig = dragline::rig::reference_rig();
+    let names: Vec<&str> = rig.presets.iter().map(|p| p.name.as_str()).collect();
+    assert!(names.contains(&"linear"), "{names:?}");
+    let help = settle(&["--help"]);
+    assert!(help.status.success());
+    let help = String::from_utf8_lossy(&help.stdout);
+    let line = help
+        .lines()
+        .skip_while(|l| !l.contains("--preset"))
+        .take(3)
+        .collect::<Vec<_>>()
+        .join(" ");
+    for n in names.iter().chain(&["none"]) {
+        assert!(line.contains(n), "--preset help lacks {n}: {line}");
+    }
+    let stderr = refused(
+        &settle(&[&GOOD[..], &["--preset", "bogus"]].concat()),
+        "--preset bogus",
+    );
+    for n in names.iter().chain(&["none"]) {
+        assert!(stderr.contains(n), "lacks {n}:\n{stderr}");
+    }
+}
+
+/// A file that is not a rig at all: the message starts with its path.
+#[test]
+fn a_file_that_is_not_yaml_is_refused_naming_it_first() {
+    let readme = Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
+    let p = readme.to_str().expect("UTF-8 path");
+    let stderr = refused(&settle(&[&GOOD[..], &["--rig", p]].concat()), p);
+    assert!(
+        stderr.starts_with(&format!("error: --rig {p}: ")),
+        "{stderr}"
+    );
 }
 
 #[test]

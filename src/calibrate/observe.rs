@@ -5,7 +5,7 @@
 use crate::measured::MeasuredPose;
 use crate::model::System;
 use crate::rig::RigSpec;
-use crate::settle::Command;
+use crate::settle::{Command, CommandError};
 use crate::statics::{solve, solve_cold, StaticOptions};
 
 /// The 1-sigma noise of one observation, resolved from the row, the flags or the defaults.
@@ -83,8 +83,8 @@ pub fn observations(poses: &[MeasuredPose], default: Noise) -> Vec<Observation> 
 /// Why the model gives no acceptable answer for a parameter set.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EvalError {
-    #[error("line {line}: {problem}")]
-    Command { line: usize, problem: String },
+    #[error("line {line}: {error}")]
+    Command { line: usize, error: CommandError },
     #[error("line {line}: no static equilibrium ({reason})")]
     NoEquilibrium { line: usize, reason: String },
     #[error("line {line}: segment(s) {segments} slack at the equilibrium")]
@@ -129,10 +129,11 @@ impl Evaluator {
         let mut states = Vec::with_capacity(self.poses.len());
         for (i, p) in self.poses.iter().enumerate() {
             let cmd = command(p);
-            cmd.validate(&rig.limits).map_err(|e| EvalError::Command {
-                line: p.line,
-                problem: e.to_string(),
-            })?;
+            cmd.validate(&rig.limits)
+                .map_err(|error| EvalError::Command {
+                    line: p.line,
+                    error,
+                })?;
             let drive = sys.held(p.hoist_m, p.drag_m, p.azimuth_rad);
             let warm = self.warm[i].as_ref().filter(|w| w.len() == sys.n_states);
             let sol = match warm {

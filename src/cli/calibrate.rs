@@ -1,11 +1,11 @@
 //! `dragline calibrate`: fit named rig parameters to measured poses and write the calibrated rig.
 
-use super::common::RigArgs;
+use super::common::{refused_value, RigArgs};
 use super::units::{parse_length, FT};
 use super::Failure;
 use clap::Args;
 use dragline::calibrate::{
-    fit, largest_difference, resolve_spec, settle_all, settled_rms, Evaluator, FitError,
+    fit, largest_difference, resolve_spec, settle_all, settled_rms, EvalError, Evaluator, FitError,
     FitOptions, FitReport, Noise, Parameter, Rms, Settled,
 };
 use dragline::rig::REFERENCE_RIG_YAML;
@@ -73,6 +73,17 @@ struct NoiseOut {
     stated: bool,
 }
 
+/// The measured-pose column that sets a command field (the field itself if none does).
+fn column_of(field: &'static str) -> &'static str {
+    use dragline::measured::columns;
+    match field {
+        "hoist_length" => columns::HOIST,
+        "drag_length" => columns::DRAG,
+        "boom_azimuth" => columns::AZIMUTH,
+        _ => field,
+    }
+}
+
 fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, Failure> {
     match v {
         Some(x) if !(x.is_finite() && x > 0.0) => Err(Failure::input(format!(
@@ -122,6 +133,11 @@ pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
     };
     let (fitted_rig, report) = fit(&rig, &params, poses.clone(), &opts).map_err(|e| match e {
         FitError::Failed(m) => Failure::other(format!("the fit failed: {m}")),
+        FitError::Start(EvalError::Command { line, error }) => Failure::input(format!(
+            "calibrate refused: {}: line {line}: {}",
+            a.measured.display(),
+            refused_value(&error, column_of(error.field), None)
+        )),
         e => Failure::input(format!("calibrate refused: {e}")),
     })?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

@@ -8,12 +8,13 @@
 //! `tension_start_n`, `tension_end_n`, `tension_max_n`, `slack` (0/1), `sagging` (0/1), then
 //! `force_residual` (of the rig weight) and `message` (why a point is marked).
 
-use super::common::{method_parser, PayloadArgs, RigArgs};
-use super::units::{parse_angle, parse_lengths, FT};
+use super::common::{method_parser, PayloadArgs, RigArgs, TypedCommand};
+use super::units::{angle_arg, lengths_arg, Typed, FT};
 use super::Failure;
 use clap::Args;
 use dragline::chart::{
-    compare, run as run_chart, Chart, ChartPoint, ChartSpec, Comparison, Lengths, Status,
+    compare, run as run_chart, Chart, ChartError, ChartPoint, ChartSpec, Comparison, Lengths,
+    Status,
 };
 use dragline::measured::columns;
 use dragline::measured::MeasuredPose;
@@ -32,15 +33,15 @@ use std::time::Instant;
 pub struct ChartArgs {
     /// Hoist lengths from the drum: a list `8.0,8.7,9.3` or a range `start:end:step` (m, or
     /// `ft` on every length: `31ft,28.8ft,26.9ft`). One cycle each.
-    #[arg(long, value_name = "LIST", value_parser = parse_lengths, allow_hyphen_values = true)]
-    pub hoist: Lengths,
+    #[arg(long, value_name = "LIST", value_parser = lengths_arg, allow_hyphen_values = true)]
+    pub hoist: Typed<Lengths>,
     /// Drag lengths from the drum, swept in this order in every cycle: a list or a range
     /// (`11ft:15ft:0.25ft`; the range includes its end when the span is a whole number of steps).
-    #[arg(long, value_name = "RANGE", value_parser = parse_lengths, allow_hyphen_values = true)]
-    pub drag: Lengths,
+    #[arg(long, value_name = "RANGE", value_parser = lengths_arg, allow_hyphen_values = true)]
+    pub drag: Typed<Lengths>,
     /// Boom azimuth (rad, or `deg` suffix).
-    #[arg(long, default_value = "0", value_parser = parse_angle, allow_hyphen_values = true)]
-    pub azimuth: f64,
+    #[arg(long, default_value = "0", value_parser = angle_arg, allow_hyphen_values = true)]
+    pub azimuth: Typed<f64>,
     #[command(flatten)]
     pub rig: RigArgs,
     #[command(flatten)]
@@ -265,8 +266,8 @@ fn threads(a: &ChartArgs) -> Result<usize, Failure> {
 
 pub fn run(a: &ChartArgs) -> Result<(), Failure> {
     let (rig, preset) = a.rig.load()?;
-    let hoist = expand("hoist", &a.hoist)?;
-    let drag = expand("drag", &a.drag)?;
+    let hoist = expand("hoist", &a.hoist.si)?;
+    let drag = expand("drag", &a.drag.si)?;
     let n_threads = threads(a)?;
     let measured = match &a.measured {
         Some(p) => {
@@ -277,7 +278,7 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
     let spec = ChartSpec {
         hoist_m: hoist.clone(),
         drag_m: drag.clone(),
-        azimuth_rad: a.azimuth,
+        azimuth_rad: a.azimuth.si,
         payload: a.payload.payload(&rig)?,
         method: a.method,
         // `--rest-hold` is already in the rig's settle section (RigArgs::load).
@@ -295,9 +296,9 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         preset.name,
         spec.method.as_str()
     );
-    println!("hoist: {}", describe(&a.hoist, &hoist));
-    println!("drag:  {}", describe(&a.drag, &drag));
-    println!("azimuth: {} rad", a.azimuth);
+    println!("hoist: {}", describe(&a.hoist.si, &hoist));
+    println!("drag:  {}", describe(&a.drag.si, &drag));
+    println!("azimuth: {} rad", a.azimuth.si);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(n_threads)
         .build()
@@ -306,7 +307,7 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
     let chart = pool
         .install(|| run_chart(&rig, &preset, &spec, &|p| progress.point(p)))
-        .map_err(|e| Failure::input(format!("bad command: {e}")))?;
+        .map_err(|e| chart_refused(a, e))?;
     let wall = t0.elapsed().as_secs_f64();
     progress.finish();
     let total = counts(chart.points());
@@ -348,6 +349,22 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         )));
     }
     Ok(())
+}
+
+/// Why the chart could not run, naming the flag for a value the rig refuses.
+fn chart_refused(a: &ChartArgs, e: ChartError) -> Failure {
+    match &e {
+        ChartError::Command { error, .. } => Failure::input(
+            TypedCommand {
+                hoist: &a.hoist.text,
+                drag: &a.drag.text,
+                azimuth: &a.azimuth.text,
+                payload: &a.payload,
+            }
+            .refused(error),
+        ),
+        _ => Failure::input(e.to_string()),
+    }
 }
 
 /// Draw the three pictures, SVG and PNG each.

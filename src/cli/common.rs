@@ -5,8 +5,99 @@ use super::Failure;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
 use dragline::rig::{load_rig_file, reference_rig, ArtificialPreset, Payload, RigSpec};
-use dragline::settle::{find_preset, Method};
-use std::path::PathBuf;
+use dragline::settle::{find_preset, CommandError, Method, Problem};
+use std::path::{Path, PathBuf};
+
+/// The text typed for each command flag, to word a refused command in the user's terms.
+pub struct TypedCommand<'a> {
+    /// `--hoist` as typed (one length, or a list or range for `chart`).
+    pub hoist: &'a str,
+    /// `--drag` as typed.
+    pub drag: &'a str,
+    /// `--azimuth` as typed.
+    pub azimuth: &'a str,
+    pub payload: &'a PayloadArgs,
+}
+
+impl TypedCommand<'_> {
+    /// `e` worded with the flag that set the refused value, as typed (see [`refused_value`]).
+    pub fn refused(&self, e: &CommandError) -> String {
+        let (flag, text) = match e.field {
+            "hoist_length" => ("--hoist", Some(self.hoist)),
+            "drag_length" => ("--drag", Some(self.drag)),
+            "boom_azimuth" => ("--azimuth", Some(self.azimuth)),
+            "payload_mass" => ("--payload-mass", None),
+            _ => ("--payload-cg", self.payload.payload_cg.as_deref()),
+        };
+        let typed = match text {
+            Some(t) => value_as_typed(t, e.value),
+            // A plain number (kg): clap parsed it, so it was typed bare.
+            None => Some(e.value.to_string()),
+        };
+        refused_value(e, flag, typed.as_deref())
+    }
+}
+
+/// What the user typed for `value` in a flag's text `t`: all of it for a single value, the
+/// number itself in a list or range of bare numbers, unknown in a list with units.
+fn value_as_typed(t: &str, value: f64) -> Option<String> {
+    let parts: Vec<&str> = t.split([',', ':']).collect();
+    if parts.len() == 1 {
+        Some(t.trim().to_string())
+    } else if parts.iter().all(|p| p.trim().parse::<f64>().is_ok()) {
+        Some(value.to_string())
+    } else {
+        None
+    }
+}
+
+/// A refused command value in the user's words: `name` is what set it (a flag, `--hoist`, or a
+/// file's column), `typed` the text given for that value when known. The other unit is
+/// suggested only for a number typed without one:
+/// `--hoist 26.25 is outside [7.2, 10.4] m; did you mean 26.25ft (8.001 m)?`.
+pub fn refused_value(e: &CommandError, name: &str, typed: Option<&str>) -> String {
+    let bare = typed.is_some_and(|t| t.parse::<f64>().is_ok());
+    let value = match typed {
+        Some(t) if bare => t.to_string(),
+        Some(t) => format!("{t} ({} {})", e.value, e.unit),
+        None => format!("{} {}", e.value, e.unit),
+    };
+    let [lo, hi] = e.range;
+    let unit = e.unit;
+    let what = match e.kind {
+        Problem::NotANumber => "is not a number (NaN); give a finite value".to_string(),
+        Problem::Infinite => "is infinite; give a finite value".to_string(),
+        Problem::Negative => {
+            format!("is negative: a length must be within [{lo}, {hi}] {unit}")
+        }
+        Problem::OutOfRange => format!("is outside [{lo}, {hi}] {unit}"),
+        Problem::TooFar => format!("({}): {}", e.field, e.problem),
+    };
+    let hint = e
+        .unit_hint()
+        .filter(|_| bare)
+        .map(|h| format!("; did you mean {h}?"))
+        .unwrap_or_default();
+    format!("{name} {value} {what}{hint}")
+}
+
+/// A `--rig FILE`, its errors starting with the path as given: `--rig README.md: not valid
+/// YAML at line 4, column 1: ...`.
+pub fn load_rig_arg(path: &Path) -> Result<RigSpec, Failure> {
+    load_rig_file(path)
+        .map_err(|e| Failure::input(format!("--rig {}: {}", path.display(), e.problem())))
+}
+
+/// `--preset`'s help, listing the presets of the embedded rig as the code has them.
+fn preset_help() -> String {
+    let rig = reference_rig();
+    let names: Vec<&str> = rig.presets.iter().map(|p| p.name.as_str()).collect();
+    format!(
+        "Artificial-load preset: a name from the rig file (the embedded rig has {}; default {}) or `none`",
+        names.join(", "),
+        rig.presets[rig.default_preset].name
+    )
+}
 
 /// `--method`: a [`Method`] by name, its values listed in the help and in the error for a bad
 /// one as clap lists an enum's.
@@ -20,8 +111,7 @@ pub struct RigArgs {
     /// Rig file (dragline-rig/1 YAML, SI units); the embedded reference rig if omitted.
     #[arg(long, value_name = "FILE")]
     pub rig: Option<PathBuf>,
-    /// Artificial-load preset: a name from the rig file (`project`, `paper`) or `none`.
-    #[arg(long, value_name = "NAME")]
+    #[arg(long, value_name = "NAME", help = preset_help())]
     pub preset: Option<String>,
     /// Rest: every speed below this (m/s) [rig file: settle.rest_speed].
     #[arg(long, value_name = "M_S")]
@@ -57,7 +147,7 @@ impl RigArgs {
     /// The rig (file or embedded) with the flags applied, and the chosen preset.
     pub fn load(&self) -> Result<(RigSpec, ArtificialPreset), Failure> {
         let mut rig = match &self.rig {
-            Some(p) => load_rig_file(p).map_err(|e| Failure::input(e.to_string()))?,
+            Some(p) => load_rig_arg(p)?,
             None => reference_rig(),
         };
         let s = &mut rig.settle;
@@ -121,5 +211,19 @@ impl PayloadArgs {
             }
         };
         Ok(Some(Payload { mass_kg, cg_m }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_value_is_quoted_as_typed_where_the_text_says_it() {
+        assert_eq!(value_as_typed(" 26.25 ", 26.25), Some("26.25".into()));
+        assert_eq!(value_as_typed("26.25ft", 8.001), Some("26.25ft".into()));
+        assert_eq!(value_as_typed("8,8.7,26.25", 26.25), Some("26.25".into()));
+        assert_eq!(value_as_typed("11:15:0.5", 11.0), Some("11".into()));
+        assert_eq!(value_as_typed("31ft,100ft", 30.48), None);
     }
 }

@@ -2,6 +2,7 @@
 //! equilibrium checked (a thin adapter over `dragline::replay`); `--publish` plays the bag's
 //! outputs back onto DDS instead.
 
+use super::common::load_rig_arg;
 use super::Failure;
 use clap::Args;
 use dragline::replay::bag::{self, BagContent};
@@ -138,12 +139,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         bag::read(&a.bag, a.namespace.as_deref()).map_err(|e| Failure::input(e.to_string()))?;
     let overrides = Overrides {
         rig: match &a.rig {
-            Some(p) => Some((
-                Arc::new(
-                    dragline::rig::load_rig_file(p).map_err(|e| Failure::input(e.to_string()))?,
-                ),
-                p.display().to_string(),
-            )),
+            Some(p) => Some((Arc::new(load_rig_arg(p)?), p.display().to_string())),
             None => None,
         },
         preset: a.preset.clone(),

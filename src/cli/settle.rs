@@ -1,24 +1,26 @@
 //! `dragline settle`: the equilibrium for commanded hoist and drag lengths.
 
-use super::common::{method_parser, PayloadArgs, RigArgs};
-use super::units::{parse_angle, parse_length};
+use super::common::{method_parser, PayloadArgs, RigArgs, TypedCommand};
+use super::units::{angle_arg, length_arg, Typed};
 use super::Failure;
 use clap::Args;
+use dragline::rig::{ArtificialPreset, RigSpec};
 use dragline::settle::{Command, Equilibrium, Method, Simulator};
+use dragline::statics::StaticOptions;
 use serde::Serialize;
 use std::time::Instant;
 
 #[derive(Debug, Args)]
 pub struct SettleArgs {
     /// Commanded hoist rope length from the drum (m, or `ft` suffix).
-    #[arg(long, value_parser = parse_length, allow_hyphen_values = true)]
-    pub hoist: f64,
+    #[arg(long, value_parser = length_arg, allow_hyphen_values = true)]
+    pub hoist: Typed<f64>,
     /// Commanded drag rope length from the drum (m, or `ft` suffix).
-    #[arg(long, value_parser = parse_length, allow_hyphen_values = true)]
-    pub drag: f64,
+    #[arg(long, value_parser = length_arg, allow_hyphen_values = true)]
+    pub drag: Typed<f64>,
     /// Boom azimuth (rad, or `deg` suffix).
-    #[arg(long, default_value = "0", value_parser = parse_angle, allow_hyphen_values = true)]
-    pub azimuth: f64,
+    #[arg(long, default_value = "0", value_parser = angle_arg, allow_hyphen_values = true)]
+    pub azimuth: Typed<f64>,
     #[command(flatten)]
     pub rig: RigArgs,
     #[command(flatten)]
@@ -45,15 +47,17 @@ pub struct SettleOutput<'a> {
 }
 
 /// Settle one command from a cold start; report wall time.
-pub fn solve(args: &RigArgs, cmd: &Command, method: Method) -> Result<Equilibrium, Failure> {
-    let (rig, preset) = args.load()?;
-    cmd.validate(&rig.limits)
-        .map_err(|e| Failure::input(format!("bad command: {e}")))?;
+fn solve(
+    rig: RigSpec,
+    preset: ArtificialPreset,
+    cmd: &Command,
+    method: Method,
+) -> Result<Equilibrium, Failure> {
     let t0 = Instant::now();
     let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
     match method {
         Method::Dynamic => sim.settle(),
-        Method::Static => sim.settle_static(&dragline::statics::StaticOptions::default()),
+        Method::Static => sim.settle_static(&StaticOptions::default()),
     };
     let mut eq = sim.equilibrium();
     eq.report.wall_time_s = t0.elapsed().as_secs_f64();
@@ -61,14 +65,23 @@ pub fn solve(args: &RigArgs, cmd: &Command, method: Method) -> Result<Equilibriu
 }
 
 pub fn run(a: &SettleArgs) -> Result<(), Failure> {
-    let (rig, _) = a.rig.load()?;
+    let (rig, preset) = a.rig.load()?;
     let cmd = Command {
-        hoist_length_m: a.hoist,
-        drag_length_m: a.drag,
-        boom_azimuth_rad: a.azimuth,
+        hoist_length_m: a.hoist.si,
+        drag_length_m: a.drag.si,
+        boom_azimuth_rad: a.azimuth.si,
         payload: a.payload.payload(&rig)?,
     };
-    let eq = solve(&a.rig, &cmd, a.method)?;
+    let typed = TypedCommand {
+        hoist: &a.hoist.text,
+        drag: &a.drag.text,
+        azimuth: &a.azimuth.text,
+        payload: &a.payload,
+    };
+    cmd.validate(&rig.limits)
+        .map_err(|e| Failure::input(typed.refused(&e)))?;
+    let rig_name = rig.name.clone();
+    let eq = solve(rig, preset, &cmd, a.method)?;
     let (status, message, failure) = if !eq.report.converged {
         let m = format!(
             "the settle did not converge ({:?} after {:.2} s simulated; final speed {:.2e} m/s, residual {:.2e} of weight): the pose below is NOT an equilibrium",
@@ -89,7 +102,7 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
         let out = SettleOutput {
             schema: "dragline-settle/1",
             rig: a.rig.source(),
-            rig_name: &rig.name,
+            rig_name: &rig_name,
             status,
             message,
             equilibrium: &eq,

@@ -6,6 +6,40 @@ pub use dragline::units::{parse_angle, parse_length, FT};
 use dragline::chart::Lengths;
 use dragline::units::ParseUnitError;
 
+/// A number from the command line in SI, with the text as typed (for messages: the value as the
+/// user wrote it, and whether it carried a unit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Typed<T> {
+    /// The value in SI (m, rad).
+    pub si: T,
+    /// The text as given.
+    pub text: String,
+}
+
+/// A length flag: [`parse_length`], keeping the text.
+pub fn length_arg(s: &str) -> Result<Typed<f64>, ParseUnitError> {
+    Ok(Typed {
+        si: parse_length(s)?,
+        text: s.to_string(),
+    })
+}
+
+/// An angle flag: [`parse_angle`], keeping the text.
+pub fn angle_arg(s: &str) -> Result<Typed<f64>, ParseUnitError> {
+    Ok(Typed {
+        si: parse_angle(s)?,
+        text: s.to_string(),
+    })
+}
+
+/// A list or range of lengths: [`parse_lengths`], keeping the text.
+pub fn lengths_arg(s: &str) -> Result<Typed<Lengths>, LengthsError> {
+    Ok(Typed {
+        si: parse_lengths(s)?,
+        text: s.to_string(),
+    })
+}
+
 /// A `--hoist`/`--drag` set that is neither a list nor a range of lengths.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum LengthsError {
@@ -84,5 +118,17 @@ mod tests {
         assert!(parse_lengths("1:2").is_err());
         assert!(parse_lengths("1,,2").is_err());
         assert!(parse_lengths("1:2:0.1x").is_err());
+    }
+
+    #[test]
+    fn typed_values_keep_the_text() {
+        let t = length_arg("26.25ft").expect("a length");
+        assert!((t.si - 8.001).abs() < 1e-12 && t.text == "26.25ft", "{t:?}");
+        assert_eq!(angle_arg("15deg").map(|t| t.text), Ok("15deg".to_string()));
+        assert_eq!(
+            lengths_arg("8,8.7").map(|t| t.text),
+            Ok("8,8.7".to_string())
+        );
+        assert!(length_arg("eight").is_err());
     }
 }

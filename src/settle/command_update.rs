@@ -93,8 +93,13 @@ impl Rejection {
                     .filter(|_| !e.problem.contains('['))
                     .map(|r| format!(" (the rig accepts {r})"))
                     .unwrap_or_default();
+                // A topic takes SI only: say what to send if the value was in the other unit.
+                let hint = e
+                    .unit_hint()
+                    .map(|h| format!("; if {} was meant, send {}", h.typed, h.si_text()))
+                    .unwrap_or_default();
                 format!(
-                    "rejected command on {source}: {e}{range}; keeping the last good state"
+                    "rejected command on {source}: {e}{range}{hint}; keeping the last good state"
                 )
             }
             Rejection::Unreachable { command, reason } => format!(
@@ -134,6 +139,12 @@ mod tests {
             }
             assert!(m.contains("/dragline/x"), "{m}");
         }
+        let e = CommandUpdate::Hoist(26.25)
+            .apply_to(&base)
+            .validate(&limits)
+            .expect_err("26.25 m");
+        let m = Rejection::Invalid(e).message("/dragline/x", &limits);
+        assert!(m.contains("; if 26.25ft was meant, send 8.001 m;"), "{m}");
     }
 
     #[test]

@@ -19,7 +19,7 @@ pub use command_update::{limit_text, CommandUpdate, Rejection};
 pub use engine::SettleEngine;
 pub use factory::{dynamic_relaxation, merged_spec, static_path, EngineFactory};
 pub use method::{Method, UnknownMethod};
-pub use schedule::{Command, CommandError, Knot, Schedule};
+pub use schedule::{Command, CommandError, Knot, Problem, Schedule, UnitHint};
 pub use simulator::{
     find_preset, Equilibrium, Outcome, SettleReport, SimError, Simulator, Transient, Unreachable,
 };

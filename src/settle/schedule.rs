@@ -16,29 +16,117 @@ pub struct Command {
     pub payload: Option<Payload>,
 }
 
+/// What is wrong with a command field's value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Problem {
+    /// NaN.
+    NotANumber,
+    /// Plus or minus infinity.
+    Infinite,
+    /// A negative length.
+    Negative,
+    /// Finite but outside the rig's range.
+    OutOfRange,
+    /// A payload CG farther than 10 m from the bucket reference point.
+    TooFar,
+}
+
 /// A command the rig cannot take, naming the value and the limit.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{field} = {value}: {problem}")]
 pub struct CommandError {
     pub field: &'static str,
     pub value: f64,
+    /// The explanation, one line.
     pub problem: String,
+    /// What is wrong, for callers that word their own message.
+    pub kind: Problem,
+    /// The range the rig accepts, in `unit`.
+    pub range: [f64; 2],
+    /// `m`, `rad` or `kg`.
+    pub unit: &'static str,
 }
 
-fn check(field: &'static str, value: f64, range: [f64; 2], unit: &str) -> Result<(), CommandError> {
-    let problem = if value.is_nan() {
-        "is not a number (NaN); send a finite value".to_string()
+/// The value read in the field's other unit (feet for a length, degrees for an angle) when that
+/// reading fits the range: what the user may have meant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitHint {
+    /// The value with the suffix to type (`26.25ft`, `15deg`).
+    pub typed: String,
+    /// That reading in SI (m or rad).
+    pub si: f64,
+    /// `m` or `rad`.
+    pub unit: &'static str,
+}
+
+impl UnitHint {
+    /// That reading in SI, to 4 decimals (`8.001 m`, `0.2618 rad`).
+    pub fn si_text(&self) -> String {
+        format!("{} {}", (self.si * 1e4).round() / 1e4, self.unit)
+    }
+}
+
+impl std::fmt::Display for UnitHint {
+    /// `26.25ft (8.001 m)` for a length, `15deg` for an angle.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.unit {
+            "m" => write!(f, "{} ({})", self.typed, self.si_text()),
+            _ => write!(f, "{}", self.typed),
+        }
+    }
+}
+
+impl CommandError {
+    /// The other reading of an out-of-range value that fits (feet for `m`, degrees for `rad`).
+    pub fn unit_hint(&self) -> Option<UnitHint> {
+        if self.kind != Problem::OutOfRange {
+            return None;
+        }
+        let (suffix, scale) = match self.unit {
+            "m" => ("ft", crate::units::FT),
+            "rad" => ("deg", std::f64::consts::PI / 180.0),
+            _ => return None,
+        };
+        let si = self.value * scale;
+        (si >= self.range[0] && si <= self.range[1]).then(|| UnitHint {
+            typed: format!("{}{suffix}", self.value),
+            si,
+            unit: self.unit,
+        })
+    }
+}
+
+fn check(
+    field: &'static str,
+    value: f64,
+    range: [f64; 2],
+    unit: &'static str,
+) -> Result<(), CommandError> {
+    let (kind, problem) = if value.is_nan() {
+        (
+            Problem::NotANumber,
+            "is not a number (NaN); send a finite value".to_string(),
+        )
     } else if value.is_infinite() {
-        "is infinite; send a finite value".to_string()
+        (
+            Problem::Infinite,
+            "is infinite; send a finite value".to_string(),
+        )
     } else if value < 0.0 && unit == "m" {
-        format!(
-            "a length cannot be negative; the rig accepts [{}, {}] {unit}",
-            range[0], range[1]
+        (
+            Problem::Negative,
+            format!(
+                "a length cannot be negative; the rig accepts [{}, {}] {unit}",
+                range[0], range[1]
+            ),
         )
     } else if value < range[0] || value > range[1] {
-        format!(
-            "is outside what the rig can reach: [{}, {}] {unit} (limits in the rig file)",
-            range[0], range[1]
+        (
+            Problem::OutOfRange,
+            format!(
+                "is outside what the rig can reach: [{}, {}] {unit} (limits in the rig file)",
+                range[0], range[1]
+            ),
         )
     } else {
         return Ok(());
@@ -47,6 +135,9 @@ fn check(field: &'static str, value: f64, range: [f64; 2], unit: &str) -> Result
         field,
         value,
         problem,
+        kind,
+        range,
+        unit,
     })
 }
 
@@ -81,6 +172,9 @@ impl Command {
                         value: *c,
                         problem: "must be finite and within 10 m of the bucket reference point"
                             .into(),
+                        kind: Problem::TooFar,
+                        range: [-10.0, 10.0],
+                        unit: "m",
                     });
                 }
             }
@@ -207,6 +301,34 @@ impl Schedule {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn out_of_range_values_suggest_the_other_unit_when_it_fits() {
+        let limits = crate::rig::reference_rig().limits;
+        let with = |h: f64, d: f64, a: f64| Command {
+            hoist_length_m: h,
+            drag_length_m: d,
+            boom_azimuth_rad: a,
+            payload: None,
+        };
+        let e = with(26.25, 4.6, 0.0)
+            .validate(&limits)
+            .expect_err("26.25 m");
+        let h = e.unit_hint().expect("26.25 ft fits");
+        assert_eq!(h.to_string(), "26.25ft (8.001 m)");
+        let e = with(8.0, 15.1, 0.0).validate(&limits).expect_err("15.1 m");
+        assert_eq!(e.unit_hint().map(|h| h.typed), Some("15.1ft".into()));
+        let e = with(8.0, 4.6, 15.0).validate(&limits).expect_err("15 rad");
+        assert_eq!(e.unit_hint().map(|h| h.to_string()), Some("15deg".into()));
+        for c in [
+            with(100.0, 4.6, 0.0),
+            with(-1.0, 4.6, 0.0),
+            with(f64::NAN, 4.6, 0.0),
+        ] {
+            let e = c.validate(&limits).expect_err("refused");
+            assert_eq!(e.unit_hint(), None, "{e}");
+        }
+    }
 
     #[test]
     fn ramp_interpolates_and_holds() {
