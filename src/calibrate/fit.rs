@@ -2,7 +2,7 @@
 //! identifiability check before it, the covariance after it, and a dynamic-settle check of the
 //! result.
 
-use super::lm::{minimise, LmOptions, Problem};
+use super::lm::{minimise, LmOptions, Problem, Step};
 use super::observe::{
     observations, weighted, EvalError, Evaluator, Noise, Observation, Prediction, QUANTITY,
 };
@@ -312,12 +312,14 @@ pub fn rms(obs: &[Observation], preds: &[Prediction]) -> Rms {
     }
 }
 
-/// Fit `params` of `rig` to `poses`. Returns the calibrated rig and the report.
+/// Fit `params` of `rig` to `poses`, calling `progress` after every step of the iteration.
+/// Returns the calibrated rig and the report.
 pub fn fit(
     rig: &RigSpec,
     params: &[Parameter],
     poses: Vec<MeasuredPose>,
     opts: &FitOptions,
+    progress: &dyn Fn(Step),
 ) -> Result<(RigSpec, FitReport), FitError> {
     let obs = observations(&poses, opts.noise);
     let (m, n) = (obs.len(), params.len());
@@ -341,7 +343,8 @@ pub fn fit(
     let j0 = f.jacobian(&p0, &r0).map_err(FitError::Failed)?;
     let condition_start = check_identifiable(&j0, params)?;
     let bounds: Vec<[f64; 2]> = params.iter().map(|p| p.bounds).collect();
-    let res = minimise(&mut f, &p0, r0.clone(), &bounds, &opts.lm).map_err(FitError::Failed)?;
+    let res =
+        minimise(&mut f, &p0, r0.clone(), &bounds, &opts.lm, progress).map_err(FitError::Failed)?;
     let fitted_rig = f.rig_at(&res.p);
     let (pred1, _) = f.predict(&res.p).map_err(|e| FitError::Failed(e.into()))?;
     let (_, condition_end, _) = conditioning(&res.jacobian);

@@ -20,6 +20,15 @@ pub trait Problem {
     fn accept(&mut self);
 }
 
+/// Where the iteration is, for a caller that shows progress.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// Steps tried so far, accepted or rejected (at most [`LmOptions::max_iterations`]).
+    pub iteration: usize,
+    /// Half the sum of squared residuals at the current iterate.
+    pub cost: f64,
+}
+
 /// Limits of the iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LmOptions {
@@ -73,6 +82,7 @@ pub fn minimise<P: Problem + ?Sized>(
     r0: Vec<f64>,
     bounds: &[[f64; 2]],
     opts: &LmOptions,
+    progress: &dyn Fn(Step),
 ) -> Result<LmResult, P::Error> {
     let n = p0.len();
     let mut p = p0.to_vec();
@@ -154,6 +164,10 @@ pub fn minimise<P: Problem + ?Sized>(
             stop = "no step lowers the cost (damping at its limit)".into();
             break;
         }
+        progress(Step {
+            iteration: it,
+            cost: c,
+        });
     }
     Ok(LmResult {
         p,
@@ -198,7 +212,18 @@ mod tests {
             let mut pr = Rosen;
             let p0 = [-1.2, 1.0];
             let r0 = pr.residuals(&p0).expect("start");
-            minimise(&mut pr, &p0, r0, bounds, &LmOptions::default()).expect("runs")
+            let seen = std::cell::RefCell::new(Vec::new());
+            let res = minimise(&mut pr, &p0, r0, bounds, &LmOptions::default(), &|s| {
+                seen.borrow_mut().push(s)
+            })
+            .expect("runs");
+            let seen = seen.into_inner();
+            // Progress: steps in increasing order up to the last one, the cost never rising.
+            assert!(!seen.is_empty(), "no progress reported");
+            assert!(seen.windows(2).all(|w| w[0].iteration < w[1].iteration));
+            assert!(seen.windows(2).all(|w| w[1].cost <= w[0].cost), "{seen:?}");
+            assert!(seen.iter().all(|s| s.iteration <= res.iterations));
+            res
         };
         let res = fit(&[[-2.0, 2.0], [-2.0, 2.0]]);
         assert!(

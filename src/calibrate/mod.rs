@@ -19,6 +19,7 @@ pub mod rigfile;
 pub mod settled;
 
 pub use fit::{fit, FitError, FitOptions, FitReport, Fitted, PointResidual, Rms, StepError};
+pub use lm::Step as FitStep;
 pub use observe::{EvalError, Evaluator, Noise, Prediction};
 pub use params::{resolve, resolve_spec, ParamError, Parameter};
 pub use settled::{largest_difference, settle_all, settled_rms, SettleAllError, Settled};

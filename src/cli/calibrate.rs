@@ -1,12 +1,13 @@
 //! `dragline calibrate`: fit named rig parameters to measured poses and write the calibrated rig.
 
 use super::common::{refused_value, RigArgs};
+use super::progress::Progress;
 use super::units::{parse_length, FT};
 use super::Failure;
 use clap::Args;
 use dragline::calibrate::{
     fit, largest_difference, resolve_spec, settle_all, settled_rms, EvalError, Evaluator, FitError,
-    FitOptions, FitReport, Noise, Parameter, Rms, Settled,
+    FitOptions, FitReport, FitStep, Noise, Parameter, Rms, Settled,
 };
 use dragline::rig::REFERENCE_RIG_YAML;
 use dragline::units::parse_angle_deg;
@@ -131,7 +132,17 @@ pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
         noise_stated: stated_rows,
         lm: Default::default(),
     };
-    let (fitted_rig, report) = fit(&rig, &params, poses.clone(), &opts).map_err(|e| match e {
+    let progress = Progress::bar(
+        opts.lm.max_iterations as u64,
+        "calibrate {bar:30} step {pos} of at most {len}, {msg}",
+    );
+    let step = |s: FitStep| {
+        progress.set(s.iteration as u64);
+        progress.message(format!("cost {:.4e}", s.cost));
+    };
+    let fitted = fit(&rig, &params, poses.clone(), &opts, &step);
+    progress.clear();
+    let (fitted_rig, report) = fitted.map_err(|e| match e {
         FitError::Failed(m) => Failure::other(format!("the fit failed: {m}")),
         FitError::Start(EvalError::Command { line, error }) => Failure::input(format!(
             "calibrate refused: {}: line {line}: {}",

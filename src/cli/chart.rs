@@ -9,6 +9,7 @@
 //! `force_residual` (of the rig weight) and `message` (why a point is marked).
 
 use super::common::{method_parser, PayloadArgs, RigArgs, TypedCommand};
+use super::progress::Progress;
 use super::units::{angle_arg, lengths_arg, Typed, FT};
 use super::Failure;
 use clap::Args;
@@ -24,7 +25,6 @@ use dragline::plot::save;
 use dragline::settle::Method;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -196,26 +196,20 @@ fn quote(s: &str) -> String {
 }
 
 /// Progress on stderr: a bar on a terminal, a plain line every tenth otherwise.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
+struct ChartProgress {
+    bar: Progress,
     total: usize,
     done: AtomicUsize,
     start: Instant,
 }
 
-impl Progress {
-    fn new(total: usize) -> Progress {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let b = indicatif::ProgressBar::new(total as u64);
-            if let Ok(style) = indicatif::ProgressStyle::with_template(
+impl ChartProgress {
+    fn new(total: usize) -> ChartProgress {
+        ChartProgress {
+            bar: Progress::bar(
+                total as u64,
                 "chart {bar:40} {pos}/{len} points  {elapsed_precise}  {msg}",
-            ) {
-                b.set_style(style);
-            }
-            b
-        });
-        Progress {
-            bar,
+            ),
             total,
             done: AtomicUsize::new(0),
             start: Instant::now(),
@@ -224,27 +218,19 @@ impl Progress {
 
     fn point(&self, p: &ChartPoint) {
         let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
-        match &self.bar {
-            Some(b) => {
-                b.set_message(format!("hoist {:.4} m, drag {:.4} m", p.hoist_m, p.drag_m));
-                b.inc(1);
+        if self.bar.on_terminal() {
+            self.bar
+                .message(format!("hoist {:.4} m, drag {:.4} m", p.hoist_m, p.drag_m));
+            self.bar.inc(1);
+        } else {
+            let tenth = |k: usize| k * 10 / self.total.max(1);
+            if n == self.total || tenth(n) != tenth(n - 1) {
+                eprintln!(
+                    "chart: {n}/{} points, {:.2} s",
+                    self.total,
+                    self.start.elapsed().as_secs_f64()
+                );
             }
-            None => {
-                let tenth = |k: usize| k * 10 / self.total.max(1);
-                if n == self.total || tenth(n) != tenth(n - 1) {
-                    eprintln!(
-                        "chart: {n}/{} points, {:.2} s",
-                        self.total,
-                        self.start.elapsed().as_secs_f64()
-                    );
-                }
-            }
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(b) = &self.bar {
-            b.finish();
         }
     }
 }
@@ -303,13 +289,13 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         .num_threads(n_threads)
         .build()
         .map_err(|e| Failure::other(format!("cannot start {n_threads} threads: {e}")))?;
-    let progress = Progress::new(hoist.len() * drag.len());
+    let progress = ChartProgress::new(hoist.len() * drag.len());
     let t0 = Instant::now();
     let chart = pool
         .install(|| run_chart(&rig, &preset, &spec, &|p| progress.point(p)))
         .map_err(|e| chart_refused(a, e))?;
     let wall = t0.elapsed().as_secs_f64();
-    progress.finish();
+    progress.bar.finish();
     let total = counts(chart.points());
     let comparison = a.measured.is_some().then(|| compare(&chart, &measured));
     let marks = comparison

@@ -2,11 +2,13 @@
 //! figures 6-8), with or without the artificial loads.
 
 use super::common::RigArgs;
+use super::progress::Progress;
 use super::units::FT;
 use super::Failure;
 use clap::Args;
 use dragline::settle::maneuver::{
-    paper_start, run_paper, HoldResult, PAPER_CARRY_DEG, PAPER_DRAG_M, PAPER_HOLD_S,
+    paper_duration_s, paper_start, run_paper, HoldResult, PAPER_CARRY_DEG, PAPER_DRAG_M,
+    PAPER_HOLD_S,
 };
 use dragline::settle::{find_preset, Phase, Simulator};
 use std::io::Write;
@@ -62,7 +64,11 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     let default = find_preset(&rig, None).map_err(|e| Failure::input(e.to_string()))?;
     let mut sim =
         Simulator::new(rig, default, &paper_start()).map_err(|e| Failure::input(e.to_string()))?;
-    let first = sim.settle();
+    let progress = Progress::bar(
+        (paper_duration_s() * 100.0).round() as u64,
+        "maneuver {bar:30} {msg}, ~{eta} left",
+    );
+    let first = sim.settle_with(&|t_s| progress.message(format!("settling the start: {t_s:.2} s")));
     if !first.converged {
         return Err(Failure::not_converged(format!(
             "the initial state did not settle: {:?}",
@@ -87,7 +93,10 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     let head = "time_s,hoist_length_m,drag_length_m,f_t,phase,bucket_cg_x_m,bucket_cg_y_m,bucket_cg_z_m,carry_angle_deg";
     writeln!(out, "{head},{}", names.join(",")).map_err(io)?;
     let mut write_error = None;
+    let total = paper_duration_s();
     let holds = run_paper(&mut sim, a.sample, |sim, t| {
+        progress.set((t * 100.0).round() as u64);
+        progress.message(format!("{t:.1} of {total:.0} s simulated"));
         let pose = sim.pose();
         let tr = sim.transient();
         let mut row = format!(
@@ -108,6 +117,7 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
             write_error.get_or_insert(e);
         }
     });
+    progress.finish();
     if let Some(e) = write_error {
         return Err(io(e));
     }

@@ -6,6 +6,7 @@ pub mod chart;
 pub mod common;
 pub mod maneuver;
 pub mod plot_maneuver;
+pub mod progress;
 pub mod replay;
 pub mod settle;
 pub mod units;

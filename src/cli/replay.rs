@@ -3,6 +3,7 @@
 //! outputs back onto DDS instead.
 
 use super::common::load_rig_arg;
+use super::progress::Progress;
 use super::Failure;
 use clap::Args;
 use dragline::replay::bag::{self, BagContent};
@@ -193,13 +194,19 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     let total = plan.steps.len();
     let json = a.json;
     let mut n = 0usize;
+    let progress = Progress::bar(
+        total as u64,
+        "replay {bar:40} {pos}/{len} settles  {elapsed_precise}",
+    );
     let result = run_plan(&setup, &plan, &content.answers, &tol, |r| {
         n += 1;
+        progress.set(n as u64);
         if !json {
-            print_settle(n, total, r);
+            progress.suspend(|| print_settle(n, total, r));
         }
     })
     .map_err(|e| Failure::input(format!("cannot start the engine: {e}")))?;
+    progress.clear();
     let status = if result.all_match() {
         "match"
     } else {

@@ -1,6 +1,7 @@
 //! `dragline settle`: the equilibrium for commanded hoist and drag lengths.
 
 use super::common::{method_parser, PayloadArgs, RigArgs, TypedCommand};
+use super::progress::Progress;
 use super::units::{angle_arg, length_arg, Typed};
 use super::Failure;
 use clap::Args;
@@ -46,7 +47,8 @@ pub struct SettleOutput<'a> {
     pub equilibrium: &'a Equilibrium,
 }
 
-/// Settle one command from a cold start; report wall time.
+/// Settle one command from a cold start, a spinner with the simulated time on a terminal;
+/// report wall time.
 fn solve(
     rig: RigSpec,
     preset: ArtificialPreset,
@@ -55,10 +57,13 @@ fn solve(
 ) -> Result<Equilibrium, Failure> {
     let t0 = Instant::now();
     let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
+    let progress = Progress::spinner("settle {spinner} {msg}  wall {elapsed}");
+    let tick = |t_s: f64| progress.message(format!("{t_s:.2} s simulated"));
     match method {
-        Method::Dynamic => sim.settle(),
-        Method::Static => sim.settle_static(&StaticOptions::default()),
+        Method::Dynamic => sim.settle_with(&tick),
+        Method::Static => sim.settle_static_with(&StaticOptions::default(), &tick),
     };
+    progress.clear();
     let mut eq = sim.equilibrium();
     eq.report.wall_time_s = t0.elapsed().as_secs_f64();
     Ok(eq)

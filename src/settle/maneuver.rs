@@ -19,6 +19,11 @@ pub const PAPER_MOVE_S: f64 = 1.0;
 /// ... and is then held this long (s).
 pub const PAPER_HOLD_S: f64 = 10.0;
 
+/// Simulated time of the paper's moves and holds after the settled start (s).
+pub fn paper_duration_s() -> f64 {
+    (PAPER_DRAG_M.len() - 1) as f64 * (PAPER_MOVE_S + PAPER_HOLD_S)
+}
+
 /// The paper's first command (the state the manoeuvre starts from, settled).
 pub fn paper_start() -> Command {
     Command {

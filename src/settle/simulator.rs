@@ -85,6 +85,10 @@ pub struct Transient {
     pub motion: Motion,
 }
 
+/// How many RK4 steps pass between two calls of a settle's progress callback (about 10 ms of
+/// computing on the reference rig).
+pub const PROGRESS_EVERY: u64 = 1024;
+
 /// What went wrong in building or commanding a simulator.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -394,7 +398,17 @@ impl Simulator {
 
     /// Step until rest, timeout or divergence.
     pub fn settle(&mut self) -> SettleReport {
-        while !self.done() && self.step() {}
+        self.settle_with(&|_| {})
+    }
+
+    /// [`Simulator::settle`], calling `progress` with the simulated time since the command (s)
+    /// every [`PROGRESS_EVERY`] steps (for a caller that shows progress).
+    pub fn settle_with(&mut self, progress: &dyn Fn(f64)) -> SettleReport {
+        while !self.done() && self.step() {
+            if self.steps % PROGRESS_EVERY == 0 {
+                progress(self.elapsed());
+            }
+        }
         self.report()
     }
 
@@ -404,8 +418,17 @@ impl Simulator {
     /// settle loop's own rest check (f_T = 0, the rig's rest hold). The report says `converged`
     /// only if that check passes; otherwise the dynamic settle continues from there.
     pub fn settle_static(&mut self, opts: &crate::statics::StaticOptions) -> SettleReport {
+        self.settle_static_with(opts, &|_| {})
+    }
+
+    /// [`Simulator::settle_static`] with `progress` as in [`Simulator::settle_with`].
+    pub fn settle_static_with(
+        &mut self,
+        opts: &crate::statics::StaticOptions,
+        progress: &dyn Fn(f64),
+    ) -> SettleReport {
         self.place_static(opts);
-        self.settle()
+        self.settle_with(progress)
     }
 
     /// The first half of [`Simulator::settle_static`]: solve the current command's static
@@ -625,5 +648,33 @@ impl Simulator {
         self.sys.set_preset(&preset);
         self.ctl = TimeFactor::new(&preset);
         self.preset = preset;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settle_progress_reports_increasing_simulated_time() {
+        let rig = crate::rig::reference_rig();
+        let preset = find_preset(&rig, None).expect("default preset");
+        let cmd = crate::settle::maneuver::paper_start();
+        let mut sim = Simulator::new(rig, preset, &cmd).expect("the paper's start");
+        let seen = std::cell::RefCell::new(Vec::new());
+        let report = sim.settle_with(&|t| seen.borrow_mut().push(t));
+        let seen = seen.into_inner();
+        assert!(report.converged, "{:?}", report.outcome);
+        assert_eq!(
+            seen.len() as u64,
+            report.steps / PROGRESS_EVERY,
+            "{report:?}"
+        );
+        assert!(seen.windows(2).all(|w| w[0] < w[1]), "{seen:?}");
+        assert!(
+            seen.last()
+                .is_some_and(|t| *t > 0.0 && *t <= report.simulated_time_s),
+            "{seen:?}"
+        );
     }
 }
