@@ -56,3 +56,50 @@ fn one_step_rest_check_agrees_with_the_full_hold() {
 fn thread_count_does_not_change_the_chart() {
     assert_eq!(three_cycles(None, 1), three_cycles(None, 2));
 }
+
+/// The pictures' data on the paper's cycles: the carry-angle lines have no value at a refused
+/// point (the line breaks there), and every tension panel's log axis ends on labelled ticks
+/// that hold all its data.
+#[test]
+fn pictures_draw_no_value_for_refused_points_and_label_every_tension() {
+    use dragline::plot::chart::{converged_runs, TensionPanel};
+    let chart = three_cycles(Some(0.0), 2);
+    let refused: Vec<_> = chart
+        .points()
+        .filter(|p| p.status != Status::Converged)
+        .collect();
+    assert!(
+        !refused.is_empty(),
+        "the paper's cycles include a refused point"
+    );
+    for c in &chart.cycles {
+        let runs = converged_runs(&c.points, |p| p.carry_angle_deg);
+        let drawn: Vec<(f64, f64)> = runs.iter().flatten().copied().collect();
+        let converged = c.points.iter().filter(|p| p.status == Status::Converged);
+        assert_eq!(drawn.len(), converged.count(), "hoist {}", c.hoist_m);
+        for p in c.points.iter().filter(|p| p.status != Status::Converged) {
+            assert!(
+                drawn.iter().all(|d| d.0 != p.drag_m),
+                "hoist {} drag {}: a carry angle is drawn for a {:?} point",
+                c.hoist_m,
+                p.drag_m,
+                p.status
+            );
+        }
+    }
+    for (k, name) in chart.segment_names.iter().enumerate() {
+        let panel = TensionPanel::of(&chart, k);
+        let values: Vec<f64> = panel.runs.iter().flatten().flatten().map(|p| p.1).collect();
+        assert!(!values.is_empty(), "{name}: no data");
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(*v), b.max(*v)));
+        let (t0, t1) = (panel.ticks[0], panel.ticks[panel.ticks.len() - 1]);
+        assert!(
+            t0 <= lo && hi <= t1,
+            "{name}: data {lo}..{hi} N outside the labelled ticks {:?}",
+            panel.ticks
+        );
+        assert_eq!(panel.range, t0..t1, "{name}");
+    }
+}

@@ -277,15 +277,13 @@ impl Figure for CarryFigure<'_> {
         )?;
         for (i, c) in self.chart.cycles.iter().enumerate() {
             let col = colour(i);
-            let pts: Vec<(f64, f64)> = converged(&c.points)
-                .map(|p| (p.drag_m, p.carry_angle_deg))
-                .collect();
-            line_with_crosses(&mut ch, &pts, col, predicted(c.hoist_m, self.measured))?;
+            let runs = converged_runs(&c.points, |p| p.carry_angle_deg);
+            line_with_crosses(&mut ch, &runs, col, predicted(c.hoist_m, self.measured))?;
             measured_marks(&mut ch, self.measured, i, c.hoist_m, col, |m| {
                 Some((m.drag_m, m.carry_deg?))
             })?;
         }
-        unreachable_marks(&mut ch, self.chart, |p| p.carry_angle_deg)?;
+        refused_drags(&mut ch, self.chart)?;
         legend(&mut ch, SeriesLabelPosition::UpperRight)
     }
 }
@@ -324,9 +322,33 @@ fn measured_marks<'a, DB: DrawingBackend + 'a>(
     Ok(())
 }
 
+/// A cycle's converged points as `(drag, y(point))`, split into runs of neighbours: a point
+/// with no equilibrium (refused, not converged) breaks the line and gets no value.
+pub fn converged_runs(
+    points: &[ChartPoint],
+    y: impl Fn(&ChartPoint) -> f64,
+) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut open = false;
+    for p in points {
+        if p.status != Status::Converged {
+            open = false;
+        } else if open {
+            if let Some(r) = runs.last_mut() {
+                r.push((p.drag_m, y(p)));
+            }
+        } else {
+            runs.push(vec![(p.drag_m, y(p))]);
+            open = true;
+        }
+    }
+    runs
+}
+
+/// A line with a cross at every point, for each run; one legend entry.
 fn line_with_crosses<'a, DB, X, Y>(
     ch: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    pts: &[(f64, f64)],
+    runs: &[Vec<(f64, f64)>],
     col: RGBColor,
     label: String,
 ) -> Result<(), PlotError>
@@ -335,63 +357,116 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    ch.draw_series(LineSeries::new(pts.to_vec(), col.stroke_width(2)))
-        .map_err(err)?
-        .label(label)
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], col.stroke_width(3)));
-    ch.draw_series(pts.iter().map(|&p| Cross::new(p, 5, col.stroke_width(2))))
-        .map_err(err)?;
+    for (k, pts) in runs.iter().enumerate() {
+        let line = ch
+            .draw_series(LineSeries::new(pts.to_vec(), col.stroke_width(2)))
+            .map_err(err)?;
+        if k == 0 {
+            line.label(label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], col.stroke_width(3))
+            });
+        }
+        ch.draw_series(pts.iter().map(|&p| Cross::new(p, 5, col.stroke_width(2))))
+            .map_err(err)?;
+    }
     Ok(())
 }
 
-fn unreachable_marks<'a, DB: DrawingBackend + 'a>(
+/// Every refused point as a dashed vertical line at its drag length, in its cycle's colour:
+/// there is no equilibrium, so no value to draw.
+fn refused_drags<'a, DB: DrawingBackend + 'a>(
     ch: &mut Ch<'a, DB>,
     chart: &Chart,
-    y: impl Fn(&ChartPoint) -> f64,
 ) -> Result<(), PlotError> {
-    let pts: Vec<(f64, f64)> = chart
-        .points()
-        .filter(|p| p.status == Status::Unreachable)
-        .map(|p| (p.drag_m, y(p)))
-        .collect();
-    if pts.is_empty() {
-        return Ok(());
+    let y = ch.y_range();
+    let mut first = true;
+    for (i, c) in chart.cycles.iter().enumerate() {
+        let col = colour(i);
+        for p in c.points.iter().filter(|p| p.status == Status::Unreachable) {
+            let line = ch
+                .draw_series(DashedLineSeries::new(
+                    vec![(p.drag_m, y.start), (p.drag_m, y.end)],
+                    8,
+                    6,
+                    col.stroke_width(2),
+                ))
+                .map_err(err)?;
+            if std::mem::take(&mut first) {
+                line.label("dashed: a refused point's drag length (no equilibrium, no value)")
+                    .legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(1))
+                    });
+            }
+        }
     }
-    ch.draw_series(
-        pts.iter()
-            .map(|&p| Circle::new(p, 7, RGBColor(200, 0, 0).filled())),
-    )
-    .map_err(err)?
-    .label("unreachable (refused)")
-    .legend(|(x, y)| Circle::new((x + 12, y), 6, RGBColor(200, 0, 0).filled()));
     Ok(())
 }
 
 /// Smallest tension the log-scale tension panels show (N).
 const TENSION_FLOOR_N: f64 = 0.01;
 
-/// Tick values of a log axis over `lo..hi`: 1-2-5 in every decade, or only the powers of ten
-/// (and their threes) when that is too many, or 1 to 9 when too few.
-pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let pick = |ms: &[f64]| -> Vec<f64> {
-        let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
-        (e0..=e1)
+/// A log axis over data from `lo` to `hi` (> 0): its range and tick values, 1-2-5 in every
+/// decade, or only the powers of ten (and their threes) when that is too many, or 1 to 9 when
+/// too few. Both ends of the range are ticks, so every value lies between two labels.
+pub fn log_axis(lo: f64, hi: f64) -> (std::ops::Range<f64>, Vec<f64>) {
+    let hi = hi.max(lo);
+    let covering = |ms: &[f64]| -> Vec<f64> {
+        let (e0, e1) = (lo.log10().floor() as i32 - 1, hi.log10().ceil() as i32 + 1);
+        let all: Vec<f64> = (e0..=e1)
             .flat_map(|e| ms.iter().map(move |m| m * 10f64.powi(e)))
-            .filter(|v| *v >= lo && *v <= hi)
-            .collect()
+            .collect();
+        // The ticks next below `lo` and next above `hi` (a value on a tick is its own end).
+        let first = all
+            .iter()
+            .rposition(|v| *v <= lo * (1.0 + 1e-9))
+            .unwrap_or(0);
+        let last = all
+            .iter()
+            .position(|v| *v >= hi * (1.0 - 1e-9))
+            .unwrap_or(all.len() - 1)
+            .max(first + 1);
+        all[first..=last].to_vec()
     };
-    let t = pick(&[1.0, 2.0, 5.0]);
-    if t.len() > 8 {
-        let t3 = pick(&[1.0, 3.0]);
+    let t = covering(&[1.0, 2.0, 5.0]);
+    let t = if t.len() > 8 {
+        let t3 = covering(&[1.0, 3.0]);
         if t3.len() > 8 {
-            pick(&[1.0])
+            covering(&[1.0])
         } else {
             t3
         }
     } else if t.len() < 3 {
-        pick(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+        covering(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
     } else {
         t
+    };
+    (t[0]..t[t.len() - 1], t)
+}
+
+/// One tension panel's data: segment `k`'s largest tension (N) per cycle as runs of converged
+/// points ([`converged_runs`]; a value below the panel's floor is drawn at the floor), the log
+/// axis range that holds them all and its ticks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TensionPanel {
+    pub runs: Vec<Vec<Vec<(f64, f64)>>>,
+    pub range: std::ops::Range<f64>,
+    pub ticks: Vec<f64>,
+}
+
+impl TensionPanel {
+    pub fn of(chart: &Chart, k: usize) -> TensionPanel {
+        let tmax = |p: &ChartPoint| p.segments.get(k).map_or(f64::NAN, |s| s.tension_max_n);
+        let (y0, y1) = extent(converged_points(chart).map(tmax)).unwrap_or((1.0, 10.0));
+        // Log scale: a tight line pulls a hundred times the rig weight, a hanging chain a
+        // fraction of a newton; tensions below the floor are drawn at the floor.
+        let floor = y0.max(y1 * 1e-4).max(TENSION_FLOOR_N);
+        let (range, ticks) = log_axis(floor, y1);
+        let runs = chart
+            .cycles
+            .iter()
+            .map(|c| converged_runs(&c.points, |p| tmax(p).max(floor)))
+            .collect();
+        TensionPanel { runs, range, ticks }
     }
 }
 
@@ -422,12 +497,7 @@ impl Figure for TensionFigure<'_> {
         let (rows, cols) = self.grid();
         let panels = root.split_evenly((rows, cols));
         for (k, (name, area)) in self.chart.segment_names.iter().zip(&panels).enumerate() {
-            let tmax = |p: &ChartPoint| p.segments.get(k).map_or(f64::NAN, |s| s.tension_max_n);
-            let (y0, y1) = extent(converged_points(self.chart).map(tmax)).unwrap_or((1.0, 10.0));
-            // Log scale: a tight line pulls a hundred times the rig weight, a hanging chain a
-            // fraction of a newton; tensions below the floor are drawn at the floor.
-            let floor = (y0.max(y1 * 1e-4)).max(TENSION_FLOOR_N) * 0.8;
-            let clamp = move |p: &ChartPoint| tmax(p).max(floor);
+            let panel = TensionPanel::of(self.chart, k);
             let mut ch = ChartBuilder::on(area)
                 .caption(name.replace('_', " "), text(DESC_PX))
                 .margin(12)
@@ -435,9 +505,11 @@ impl Figure for TensionFigure<'_> {
                 .y_label_area_size(70)
                 .build_cartesian_2d(
                     drag_range(self.chart),
-                    (floor..(y1.max(floor) * 1.25))
+                    panel
+                        .range
+                        .clone()
                         .log_scale()
-                        .with_key_points(log_ticks(floor, y1.max(floor) * 1.25)),
+                        .with_key_points(panel.ticks.clone()),
                 )
                 .map_err(err)?;
             ch.configure_mesh()
@@ -451,10 +523,8 @@ impl Figure for TensionFigure<'_> {
                 .light_line_style(RGBColor(235, 235, 235))
                 .draw()
                 .map_err(err)?;
-            for (i, c) in self.chart.cycles.iter().enumerate() {
-                let pts: Vec<(f64, f64)> =
-                    converged(&c.points).map(|p| (p.drag_m, clamp(p))).collect();
-                line_with_crosses(&mut ch, &pts, colour(i), cycle_label(c.hoist_m))?;
+            for (i, (c, runs)) in self.chart.cycles.iter().zip(&panel.runs).enumerate() {
+                line_with_crosses(&mut ch, runs, colour(i), cycle_label(c.hoist_m))?;
             }
             if k == 0 {
                 ch.configure_series_labels()
@@ -467,5 +537,38 @@ impl Figure for TensionFigure<'_> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_axis_ends_on_ticks_around_the_data() {
+        // Spans of one to six decades, on and off the ticks, and a single value.
+        for (lo, hi) in [
+            (15.0, 1.0e6),
+            (3.1, 4.0),
+            (0.012, 950.0),
+            (11.0, 30000.0),
+            (0.5, 0.5),
+            (10.0, 10.0),
+            (120.0, 180.0),
+        ] {
+            let (range, ticks) = log_axis(lo, hi);
+            assert!(ticks.len() >= 2, "{lo}..{hi}: {ticks:?}");
+            assert_eq!(range.start, ticks[0], "{lo}..{hi}");
+            assert_eq!(range.end, ticks[ticks.len() - 1], "{lo}..{hi}");
+            assert!(
+                range.start <= lo && range.end >= hi,
+                "{lo}..{hi}: {range:?}"
+            );
+            assert!(range.start < range.end, "{lo}..{hi}: {range:?}");
+            assert!(ticks.windows(2).all(|w| w[0] < w[1]), "{ticks:?}");
+            assert!(ticks.len() <= 9, "{lo}..{hi}: {ticks:?}");
+        }
+        // Six decades: only the powers of ten, from the one below the data.
+        assert_eq!(log_axis(15.0, 1.0e6).1.first(), Some(&10.0));
     }
 }
