@@ -15,6 +15,8 @@ pub enum InputEvent {
         source: Arc<str>,
         /// What it asked.
         update: CommandUpdate,
+        /// The command's stamp (ns since the epoch; the receive time if it had none).
+        stamp_ns: i64,
         /// Why not.
         rejection: Rejection,
     },

@@ -121,6 +121,7 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
                     .send(InputEvent::Rejected {
                         source: Arc::clone(&self.source),
                         update,
+                        stamp_ns: stamp,
                         rejection,
                     })
                     .await;

@@ -445,7 +445,8 @@ impl Outputs {
 
     /// A command the worker refused: the warning, and the last good state kept.
     async fn on_worker_rejected(&mut self, target: &Target, rejection: &Rejection) {
-        self.rejected(&target.source, None, rejection).await;
+        self.rejected(&target.source, None, target.stamp_ns, rejection)
+            .await;
         self.set_settle(
             DiagnosticStatus::OK,
             "at rest (last good state kept)".into(),
@@ -460,21 +461,32 @@ impl Outputs {
             InputEvent::Rejected {
                 source,
                 update,
+                stamp_ns,
                 rejection,
-            } => self.rejected(&source, Some(update), &rejection).await,
+            } => {
+                self.rejected(&source, Some(update), stamp_ns, &rejection)
+                    .await
+            }
             InputEvent::Log { level, msg } => self.rosout.log(level, &msg).await,
         }
     }
 
+    /// A refused command: the `<node>: command` entry turns WARN with the topic it came on,
+    /// its stamp (`stamp_ns`, so a client can tell its own command's refusal from an older
+    /// one), the values and the reason; a `/rosout` warning.
     async fn rejected(
         &mut self,
         source: &str,
         update: Option<CommandUpdate>,
+        stamp_ns: i64,
         rejection: &Rejection,
     ) {
         let limits = read(&self.settings).rig.limits;
         let msg = rejection.message(source, &limits);
-        let mut values: Vec<(&str, String)> = vec![("source", source.to_owned())];
+        let mut values: Vec<(&str, String)> = vec![
+            ("source", source.to_owned()),
+            ("stamp_ns", stamp_ns.to_string()),
+        ];
         match rejection {
             Rejection::Invalid(e) => {
                 values.push(("field", e.field.to_owned()));
