@@ -12,8 +12,10 @@
 //! - [`events`]: what those two report to the publishers;
 //! - [`tap`]: the one point every received and published message passes through;
 //! - [`recording`]: the MCAP recorder on the tap point, its metadata and its reports;
-//! - [`run`]: startup, the event loop, shutdown on SIGINT/SIGTERM; [`error`]: why it stopped.
+//! - [`run`]: startup, the event loop, shutdown on SIGINT/SIGTERM; [`error`]: why it stopped;
+//! - [`client`]: ROS-free clients of a running node (`dragline cmd`, `watch`, `call-settle`).
 
+pub mod client;
 pub mod context;
 pub mod error;
 pub mod events;
