@@ -119,9 +119,12 @@ fn run_node_sh_starts_the_node_and_forwards_sigint() {
         "{}",
         node.stderr_text()
     );
-    assert!(node
-        .stderr_text()
-        .contains("/dragline/dragline_equilibrium up on DDS domain 50"));
+    assert!(
+        node.stdout_text()
+            .contains("/dragline/dragline_equilibrium up on DDS domain 50"),
+        "{}",
+        node.stdout_text()
+    );
     let t = Instant::now();
     node.signal("INT");
     let status = node.wait_exit(Duration::from_secs(5)).expect("exited");

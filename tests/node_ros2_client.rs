@@ -478,9 +478,9 @@ async fn ros_arguments_rename_remap_and_configure_the_node() {
         "remapped drag topic"
     );
     assert!(
-        node.stderr_text().contains("/rig2/eq2 up on DDS domain 44"),
+        node.stdout_text().contains("/rig2/eq2 up on DDS domain 44"),
         "{}",
-        node.stderr_text()
+        node.stdout_text()
     );
 }
 

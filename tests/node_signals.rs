@@ -50,7 +50,7 @@ fn sigint_while_settling_and_sigterm_at_rest() {
     }
     let _serial = serial();
     let mut node = NodeProcess::start(47, &[]);
-    assert!(node.wait_stderr("up on DDS domain 47", Duration::from_secs(20)));
+    assert!(node.wait_stdout("up on DDS domain 47", Duration::from_secs(20)));
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(
         node.count_stderr("at rest"),

@@ -13,8 +13,10 @@
 //! - [`tap`]: the one point every received and published message passes through;
 //! - [`recording`]: the MCAP recorder on the tap point, its metadata and its reports;
 //! - [`run`]: startup, the event loop, shutdown on SIGINT/SIGTERM; [`error`]: why it stopped;
+//! - [`banner`]: the startup banner (what the node offers, two commands to try);
 //! - [`client`]: ROS-free clients of a running node (`dragline cmd`, `watch`, `call-settle`).
 
+pub mod banner;
 pub mod client;
 pub mod context;
 pub mod error;

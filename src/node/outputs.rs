@@ -202,6 +202,11 @@ impl Outputs {
         }
     }
 
+    /// The recording (where it writes, for the startup banner).
+    pub fn recording(&self) -> &NodeRecording {
+        &self.recording
+    }
+
     /// The recording, for the shutdown to finish it.
     pub fn recording_mut(&mut self) -> &mut NodeRecording {
         &mut self.recording

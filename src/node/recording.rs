@@ -188,6 +188,18 @@ impl NodeRecording {
         self.watch.poll(&recorder.status(), Instant::now())
     }
 
+    /// Where it records: `None` with `record:=false`, else the file being written, or why
+    /// there is none (an unwritable directory, say; retried, see [`NodeRecording::poll`]).
+    pub fn file(&self) -> Option<Result<PathBuf, String>> {
+        let s = self.recorder.as_ref()?.status();
+        Some(match (s.state, s.current_file) {
+            (RecorderState::Recording, Some(f)) => Ok(f),
+            (RecorderState::Failed(e), _) => Err(e.to_string()),
+            (RecorderState::Recording, None) => Err("no file open yet".to_owned()),
+            (RecorderState::Finished, _) => Err("finished".to_owned()),
+        })
+    }
+
     /// The diagnostics entry `<node>: recorder`.
     pub fn diagnostic(&self) -> (u8, String, Vec<(&'static str, String)>) {
         match &self.recorder {

@@ -32,16 +32,32 @@ impl Rosout {
         &self.name
     }
 
-    /// Logs `msg` at `level` ([`Log::INFO`], [`Log::WARN`], ...).
+    /// Logs `msg` at `level` ([`Log::INFO`], [`Log::WARN`], ...): stderr and `/rosout`.
     #[track_caller]
     pub fn log(&self, level: u8, msg: &str) -> impl std::future::Future<Output = ()> + '_ {
-        let at = Location::caller();
         match level {
             l if l >= Log::ERROR => tracing::error!(logger = %self.name, "{msg}"),
             l if l >= Log::WARN => tracing::warn!(logger = %self.name, "{msg}"),
             l if l >= Log::INFO => tracing::info!(logger = %self.name, "{msg}"),
             _ => tracing::debug!(logger = %self.name, "{msg}"),
         }
+        self.publish(level, msg, Location::caller())
+    }
+
+    /// Publishes `msg` on `/rosout` only, for text the caller already shows on the terminal
+    /// (the startup banner, printed on stdout).
+    #[track_caller]
+    pub fn publish_only(&self, level: u8, msg: &str) -> impl std::future::Future<Output = ()> + '_ {
+        self.publish(level, msg, Location::caller())
+    }
+
+    /// The `/rosout` line, sent when awaited.
+    fn publish(
+        &self,
+        level: u8,
+        msg: &str,
+        at: &'static Location<'static>,
+    ) -> impl std::future::Future<Output = ()> + '_ {
         let line = Log {
             stamp: Time::now(),
             level,

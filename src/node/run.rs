@@ -3,7 +3,8 @@
 //! Startup order: signal handlers (so an early Ctrl-C is still a clean exit), names from the
 //! ROS arguments, parameters, the DDS context from the environment, the node and its spinner
 //! (parameter services, discovery), the publishers, the worker (which starts the cold settle at
-//! `initial.*`), the subscriptions and the `~/settle` server. The recorder (parameter
+//! `initial.*`), the subscriptions and the `~/settle` server, then the startup banner (stdout
+//! and `/rosout`: topics, service, bag file, two commands to try). The recorder (parameter
 //! `record`, on by default) is attached to the tap point before the first publisher exists.
 //! Then one loop on the main task turns worker and subscription events into publications and
 //! sends the timed ones.
@@ -13,6 +14,7 @@
 //! recorder writes what is queued and finishes its file (summary section), the node and the
 //! participant go. Well under a second; exit status 0.
 
+use std::io::Write;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, RwLock};
@@ -21,16 +23,18 @@ use std::time::Duration;
 use tokio::signal::unix::{signal, SignalKind};
 use tokio::sync::mpsc;
 
+use crate::node::banner::{self, BannerInfo};
 use crate::node::context::RosEnvironment;
 use crate::node::error::NodeError;
 use crate::node::interface::{self, SERVICE_QOS};
 use crate::node::msgs::{settle_service_type_name, Log, SettleRequest, SettleResponse};
-use crate::node::names::to_ros2_client_name;
+use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::outputs::Outputs;
 use crate::node::params;
 use crate::node::rcl::argv::{LogSeverity, RosArgs};
 use crate::node::recording::{NodeIdentity, NodeRecording};
 use crate::node::service::SettleService;
+use crate::node::settings::Settings;
 use crate::node::tap::TapPoint;
 use crate::node::worker::{Worker, WorkerError};
 use crate::node::{inputs, rosout, settings};
@@ -78,6 +82,43 @@ fn init_tracing(ros: &RosArgs, logger: &str) {
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .with_target(false)
         .try_init();
+}
+
+/// The startup banner ([`banner`]) on stdout, and once on `/rosout` (one INFO line; not again
+/// on stderr, where the terminal already shows stdout).
+async fn announce(
+    outputs: &Outputs,
+    resolver: &NameResolver,
+    domain_id: u16,
+    settings: &Settings,
+    ros: &RosArgs,
+) {
+    let text = banner::banner(&BannerInfo {
+        resolver,
+        domain_id,
+        settings,
+        rosout: ros.rosout_logs != Some(false),
+        recording: outputs
+            .recording()
+            .file()
+            .map(|f| f.map(|p| p.display().to_string())),
+    });
+    // The names were all resolved once already, when their publishers were made.
+    let text = match text {
+        Ok(t) => t,
+        Err(e) => {
+            tracing::warn!("no startup banner: {e}");
+            return;
+        }
+    };
+    // A closed stdout (a pipe nobody reads) must not stop the node.
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+    drop(out);
+    outputs
+        .rosout()
+        .publish_only(Log::INFO, text.trim_end())
+        .await;
 }
 
 /// Runs the node until SIGINT or SIGTERM. The exit code: 0 after a clean shutdown, 2 for bad
@@ -214,25 +255,14 @@ pub async fn run(
     );
     tasks.push(tokio::spawn(service.serve()));
 
-    {
-        let s = settings::read(&settings);
-        outputs
-            .rosout()
-            .log(
-                Log::INFO,
-                &format!(
-                    "{fqn} up on DDS domain {}: rig '{}' ({}), settling the startup command hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad; ~/settle uses the {} service mapping",
-                    env.domain_id,
-                    s.rig.name,
-                    if s.rig_file.is_empty() { "embedded reference rig" } else { s.rig_file.as_str() },
-                    s.initial.hoist_length_m,
-                    s.initial.drag_length_m,
-                    s.initial.boom_azimuth_rad,
-                    s.service_mapping.as_str(),
-                ),
-            )
-            .await;
-    }
+    announce(
+        &outputs,
+        &resolver,
+        env.domain_id,
+        &settings::read(&settings),
+        ros,
+    )
+    .await;
 
     let why = loop {
         let deadline = tokio::time::Instant::from_std(outputs.next_deadline());

@@ -4,8 +4,8 @@
 //!   (`.ci/netns-run`), and checks the binary and, when a test needs it, the Cyclone DDS
 //!   Python binding ([`super::prereq`] decides what a test that cannot run does).
 //! - [`NodeProcess`]: the real binary (`target/release/dragline`, as `cargo build --release`
-//!   builds it; `cargo test --release` builds the same file), its stderr collected, killed on
-//!   drop; signals, exit time, VmRSS.
+//!   builds it; `cargo test --release` builds the same file), its stdout (the startup banner)
+//!   and stderr (the log) collected, killed on drop; signals, exit time, VmRSS.
 //! - [`Peer`]: a ros2-client node in the test process with helpers to publish commands and wait
 //!   for the node's latched outputs.
 
@@ -66,7 +66,25 @@ pub fn serial() -> Serial {
 pub struct NodeProcess {
     pub child: Child,
     pub domain: u16,
+    stdout: Arc<Mutex<Vec<String>>>,
     stderr: Arc<Mutex<Vec<String>>>,
+}
+
+/// The lines `from` gives, collected by a thread of their own until it closes.
+fn collect_lines(from: impl std::io::Read + Send + 'static) -> Arc<Mutex<Vec<String>>> {
+    let lines = Arc::new(Mutex::new(Vec::new()));
+    let sink = Arc::clone(&lines);
+    std::thread::spawn(move || {
+        for line in BufReader::new(from).lines().map_while(Result::ok) {
+            sink.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+        }
+    });
+    lines
+}
+
+/// A snapshot of collected lines.
+fn lines_of(lines: &Mutex<Vec<String>>) -> Vec<String> {
+    lines.lock().unwrap_or_else(|p| p.into_inner()).clone()
 }
 
 impl NodeProcess {
@@ -104,22 +122,17 @@ impl NodeProcess {
             .env("ROS_DOMAIN_ID", domain.to_string())
             .env_remove("RUST_LOG")
             .stdin(Stdio::null())
-            .stdout(Stdio::null())
+            .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
             .expect("start target/release/dragline");
+        let out = child.stdout.take().expect("piped stdout");
         let err = child.stderr.take().expect("piped stderr");
-        let lines = Arc::new(Mutex::new(Vec::new()));
-        let sink = Arc::clone(&lines);
-        std::thread::spawn(move || {
-            for line in BufReader::new(err).lines().map_while(Result::ok) {
-                sink.lock().unwrap_or_else(|p| p.into_inner()).push(line);
-            }
-        });
         NodeProcess {
             child,
             domain,
-            stderr: lines,
+            stdout: collect_lines(out),
+            stderr: collect_lines(err),
         }
     }
 
@@ -129,10 +142,28 @@ impl NodeProcess {
 
     /// Everything the node wrote to stderr so far.
     pub fn stderr(&self) -> Vec<String> {
-        self.stderr
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .clone()
+        lines_of(&self.stderr)
+    }
+
+    /// Everything the node wrote to stdout so far (the startup banner).
+    pub fn stdout(&self) -> Vec<String> {
+        lines_of(&self.stdout)
+    }
+
+    pub fn stdout_text(&self) -> String {
+        self.stdout().join("\n")
+    }
+
+    /// Waits until a stdout line contains `needle`.
+    pub fn wait_stdout(&self, needle: &str, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        while Instant::now() < end {
+            if self.stdout().iter().any(|l| l.contains(needle)) {
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        false
     }
 
     pub fn stderr_text(&self) -> String {
@@ -202,8 +233,9 @@ impl Drop for NodeProcess {
         let _ = self.child.wait();
         if std::thread::panicking() {
             eprintln!(
-                "---- node stderr (domain {}) ----\n{}",
+                "---- node stdout (domain {}) ----\n{}\n---- node stderr ----\n{}",
                 self.domain,
+                self.stdout_text(),
                 self.stderr_text()
             );
         }
