@@ -35,6 +35,16 @@ enum Cmd {
     Replay(cli::replay::ReplayArgs),
     /// Fit named rig parameters to measured poses and write the calibrated rig file.
     Calibrate(cli::calibrate::CalibrateArgs),
+    /// Send a command to a running node and print its answer (bucket pose, carry angle,
+    /// tensions). No ROS installation needed.
+    #[command(name = "cmd", after_help = cli::client::COMMAND_HELP)]
+    Command(cli::client::CmdArgs),
+    /// Print the node's latched state, then each new equilibrium (like `ros2 topic echo`).
+    #[command(after_help = cli::client::WATCH_HELP)]
+    Watch(cli::client::WatchArgs),
+    /// Ask a running node's `~/settle` service where the bucket would be, without moving it.
+    #[command(after_help = cli::client::COMMAND_HELP)]
+    CallSettle(cli::client::CallSettleArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +66,9 @@ fn main() -> ExitCode {
         Some(Cmd::BagInfo(a)) => cli::exit(cli::bag_info::run(&a)),
         Some(Cmd::Replay(a)) => cli::exit(cli::replay::run(&a)),
         Some(Cmd::Calibrate(a)) => cli::exit(cli::calibrate::run(&a)),
+        Some(Cmd::Command(a)) => cli::exit(cli::client::cmd(&a, &ros)),
+        Some(Cmd::Watch(a)) => cli::exit(cli::client::watch(&a, &ros)),
+        Some(Cmd::CallSettle(a)) => cli::exit(cli::client::call_settle(&a, &ros)),
         None => dragline::node::run::main(&dragline::node::NodeArgs::default(), ros),
     }
 }

@@ -3,6 +3,7 @@
 pub mod bag_info;
 pub mod calibrate;
 pub mod chart;
+pub mod client;
 pub mod common;
 pub mod maneuver;
 pub mod plot_maneuver;
