@@ -7,7 +7,8 @@
 //! - `cmd` at rest matches `dragline settle` for the same lengths (cold settle on the
 //!   command-line side, warm one in the node): bucket reference point within 5 mm, carry angle
 //!   within 0.1 deg, hoist rope tension within 0.5 %;
-//! - `cmd` out of range: the node's refusal, exit 2; `watch --count`; `call-settle`;
+//! - `cmd` out of range: the node's refusal, exit 2; unreachable (the bucket below the
+//!   ground): exit 3; `watch --count`; `call-settle`;
 //! - a node in another namespace is reached with `--ros-args` (and not without);
 //! - no node at all: the message names the node, the topic and ROS_DOMAIN_ID, exit 5, within
 //!   the timeout.
@@ -378,6 +379,28 @@ fn a_node_in_a_namespace_is_reached_with_ros_args() {
         .collect();
     let out = client(domain, &args);
     assert_eq!(code(&out), Some(0), "{}", text(&out));
+
+    // Within the limits, but the settled bucket would be below the ground: exit 3.
+    let args: Vec<&str> = [
+        "cmd",
+        "--hoist",
+        "9.6",
+        "--drag",
+        "15.1ft",
+        "--timeout",
+        "120",
+    ]
+    .into_iter()
+    .chain(ros)
+    .collect();
+    let out = client(domain, &args);
+    assert_eq!(code(&out), Some(3), "{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("/x/eq refused the command as unreachable")
+            && err.contains("below the ground"),
+        "{err}"
+    );
 
     // Without the node's names the client looks in /dragline and says so.
     let out = client(
