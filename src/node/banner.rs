@@ -66,7 +66,7 @@ fn published(info: &BannerInfo) -> Result<Vec<Row>, NameError> {
         row::<Float64>(r, CARRY_ANGLE, LATCHED_QOS)?,
     ];
     for rope in &info.settings.rig.ropes {
-        let topic = format!("{TENSION_PREFIX}{}", segment_name(&rope.name));
+        let topic = format!("{TENSION_PREFIX}{}", rope.name);
         rows.push(row::<Float64>(r, &topic, LATCHED_QOS)?);
     }
     rows.extend([
