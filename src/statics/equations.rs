@@ -625,6 +625,23 @@ impl<'a> Equations<'a> {
         out
     }
 
+    /// Turn the rows of the free sheave splits of `jac`, the Jacobian `evaluate` wrote at `cfg`,
+    /// into rows of −∇²V, the energy's Hessian: each split's row mirrors its column (the force
+    /// equations' derivatives with respect to the split) and its diagonal is −∂²V/∂u² (N/m).
+    /// Rows of held splits are left alone. Returns `energy_split_derivatives(cfg)`.
+    pub fn energy_split_rows(&self, cfg: &Config, jac: &mut BlockMatrix) -> Vec<(f64, f64)> {
+        let l = self.layout;
+        let split = self.energy_split_derivatives(cfg);
+        for (k, (_, d2v)) in split.iter().enumerate() {
+            if self.held_splits[k].is_none() {
+                let c = l.sheave(k) - 3 * l.beads;
+                jac.mirror_border_column(c);
+                jac.border[(c, c)] = -d2v;
+            }
+        }
+        split
+    }
+
     /// The residual of a configuration.
     pub fn residual(&self, cfg: &Config) -> Residual {
         self.evaluate(cfg, None).1

@@ -7,6 +7,8 @@
 //! - `matrix`, `linear`: the Jacobian stored by its structure (per strand a block-tridiagonal
 //!   chain of beads, a dense border of body and sheave unknowns) and solved by block
 //!   elimination and a Schur complement.
+//! - `certificate`: `certify`, the rest certificate of a configuration: residual within the
+//!   rest tolerance and the reduced tangent stiffness positive definite (a stable equilibrium).
 //! - `solver`: `solve` (Newton from a guess such as a settled state or a previous equilibrium,
 //!   with a robust fallback) and `solve_cold` (from the slack start: softened energy
 //!   minimisations, then Newton).
@@ -20,11 +22,13 @@
 //! println!("{} iterations, residual {:.1e} of the weight", eq.iterations, eq.residual);
 //! ```
 
+pub mod certificate;
 pub mod equations;
 pub mod linear;
 pub mod matrix;
 pub mod solver;
 
+pub use certificate::{certify, tangent, Certificate, Tangent};
 pub use equations::{Config, Equations, Residual};
 pub use linear::{Factors, Structure};
 pub use matrix::{BlockMatrix, Layout, Sink};

@@ -302,8 +302,9 @@ fn minimise_energy(
     let mut v = eq.energy(&p.cfg);
     loop {
         let (mut r, mut res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
-        let split = eq.energy_split_derivatives(&p.cfg);
-        for (k, (dv, d2v)) in split.iter().enumerate() {
+        // r holds −∂V/∂u in the free splits' rows, and their Jacobian rows are the energy's.
+        let split = eq.energy_split_rows(&p.cfg, &mut jac);
+        for (k, (dv, _)) in split.iter().enumerate() {
             if eq.held_splits[k].is_some() {
                 // A held split keeps its equation u = stop, uncoupled.
                 let c = l.sheave(k) - 3 * l.beads;
@@ -314,11 +315,6 @@ fn minimise_energy(
                 continue;
             }
             res.sheave_force_n[k] = *dv;
-            // The split's row of the energy Hessian mirrors its column (the force equations'
-            // derivatives with respect to the split), and r holds −∂V/∂u.
-            let c = l.sheave(k) - 3 * l.beads;
-            jac.mirror_border_column(c);
-            jac.border[(c, c)] = -d2v;
             r[l.sheave(k)] = -dv;
         }
         let rel = res.relative(eq.sys);
@@ -449,7 +445,8 @@ fn robust(sys: &System, drive: &Drive, p: &mut Progress, opts: &StaticOptions) -
     newton(&exact, p, opts, left, false)
 }
 
-fn check_guess(sys: &System, guess: &[f64]) -> Result<(), StaticError> {
+/// A guess of the right length with finite numbers.
+pub(crate) fn check_guess(sys: &System, guess: &[f64]) -> Result<(), StaticError> {
     if guess.len() != sys.n_states {
         return Err(StaticError::GuessLength {
             expected: sys.n_states,
