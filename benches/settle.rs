@@ -1,15 +1,19 @@
-//! Engine benchmarks: one RK4 step, a cold settle and a warm-started settle (a 0.5 ft drag step)
-//! of the reference rig at the paper's example. `cargo bench --bench settle`.
-//! Criterion reports medians; the summary line printed at the end gives the warm/cold ratio and
-//! each settle in units of RK4 steps (the baseline measured in the same process).
+//! Engine benchmarks: one RK4 step, 200 simulator steps (a step-bound re-check among them), a
+//! cold settle and a warm-started settle (a 0.5 ft drag step) of the reference rig at the
+//! paper's example, and the static method (`settle_static`) at the paper's 26.25 ft / 14.6 ft
+//! command with each rest check: the 0.1 s real-mass hold and the rest certificate.
+//! `cargo bench --bench settle` (`-- static` for the static method alone).
+//! The summary lines printed at the end give the warm/cold ratio and each settle in units of
+//! RK4 steps, and the medians of the static method both ways, paired in the same process.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use dragline::model::Drive;
 use dragline::rig::reference_rig;
 use dragline::settle::rk4::Rk4;
-use dragline::settle::{Command, Simulator};
+use dragline::settle::{Command, RestCheck, Simulator};
+use dragline::statics::StaticOptions;
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 const FT: f64 = 0.3048;
 
@@ -30,8 +34,91 @@ fn settled() -> Simulator {
     sim
 }
 
+/// Median wall time (s) of `f` over `n` runs, each on a fresh `setup()` (not timed).
+fn median<T>(n: usize, mut setup: impl FnMut() -> T, mut f: impl FnMut(T)) -> f64 {
+    let mut t: Vec<f64> = (0..n)
+        .map(|_| {
+            let x = setup();
+            let s = Instant::now();
+            f(x);
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(|a, b| a.total_cmp(b));
+    t[n / 2]
+}
+
+/// The static method at the paper's 26.25 ft / 14.6 ft command, cold (a fresh simulator, as
+/// `dragline settle --method static` runs it) and warm (a 0.5 ft drag step from rest), with
+/// each rest check.
+fn bench_static(c: &mut Criterion, base: &Simulator) {
+    let opts = StaticOptions::default();
+    let fresh = || Simulator::with_preset_name(reference_rig(), None, &cmd(14.6)).expect("rig");
+    let mut g = c.benchmark_group("static");
+    g.sample_size(20);
+    for (name, check) in [
+        ("hold", RestCheck::Hold),
+        ("certificate", RestCheck::Certificate),
+    ] {
+        g.bench_function(format!("cold_26.25ft_14.6ft_{name}"), |bch| {
+            bch.iter_batched(
+                fresh,
+                |mut sim| {
+                    let r = sim.settle_static_with(&opts, check);
+                    assert!(r.converged);
+                    black_box(r.steps)
+                },
+                BatchSize::LargeInput,
+            )
+        });
+        g.bench_function(format!("warm_0.5ft_drag_step_{name}"), |bch| {
+            bch.iter_batched(
+                || {
+                    let mut sim = base.clone();
+                    sim.command(&cmd(14.1)).expect("valid command");
+                    sim
+                },
+                |mut sim| {
+                    let r = sim.settle_static_with(&opts, check);
+                    assert!(r.converged);
+                    black_box(r.steps)
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+    let run = |check: RestCheck| {
+        move |mut sim: Simulator| {
+            assert!(sim.settle_static_with(&opts, check).converged);
+        }
+    };
+    let n = 31;
+    let cold_hold = median(n, fresh, run(RestCheck::Hold));
+    let cold_cert = median(n, fresh, run(RestCheck::Certificate));
+    let warm = || {
+        let mut sim = base.clone();
+        sim.command(&cmd(14.1)).expect("valid command");
+        sim
+    };
+    let warm_hold = median(n, warm, run(RestCheck::Hold));
+    let warm_cert = median(n, warm, run(RestCheck::Certificate));
+    println!(
+        "static method, median of {n} (this process): cold 26.25 ft / 14.6 ft: hold {:.3} ms, \
+         certificate {:.3} ms (ratio {:.4}); warm 0.5 ft drag step: hold {:.3} ms, certificate \
+         {:.3} ms (ratio {:.4})",
+        cold_hold * 1e3,
+        cold_cert * 1e3,
+        cold_cert / cold_hold,
+        warm_hold * 1e3,
+        warm_cert * 1e3,
+        warm_cert / warm_hold
+    );
+}
+
 fn bench(c: &mut Criterion) {
     let base = settled();
+    bench_static(c, &base);
     let mut g = c.benchmark_group("engine");
     g.sample_size(10)
         .measurement_time(Duration::from_secs(40))
@@ -51,6 +138,24 @@ fn bench(c: &mut Criterion) {
             bch.iter(|| black_box(rk.step(&sys, [&d, &d, &d], dt, &mut y, &mut a, &mut b)))
         });
     }
+    // 200 simulator steps while the drag rope reels in: the step bound is re-checked once
+    // (every 200 steps, for the dump sheave's sliding split).
+    g.bench_function("simulator_200_steps", |bch| {
+        bch.iter_batched(
+            || {
+                let mut sim = base.clone();
+                sim.command(&cmd(14.1)).expect("valid command");
+                sim
+            },
+            |mut sim| {
+                for _ in 0..200 {
+                    sim.step();
+                }
+                black_box(sim.time_s())
+            },
+            BatchSize::LargeInput,
+        )
+    });
     g.bench_function("warm_settle_0.5ft_drag_step", |bch| {
         bch.iter_batched(
             || base.clone(),

@@ -1,5 +1,5 @@
-//! The node with `-p engine:=static` (the static solve, confirmed by the settle loop's own rest
-//! check) against a Cyclone DDS peer driving the paper's five drag steps: every answer converged,
+//! The node with `-p engine:=static` (the static solve, certified at rest: docs/model.md §11)
+//! against a Cyclone DDS peer driving the paper's five drag steps: every answer converged,
 //! and each carry angle equal to the paper's dynamic settle (the library's `Simulator`, warm
 //! from step to step, run here in-process) within the rest criterion's resolution. The node's own
 //! engine time per step is printed (speed is measured by `benches/node_latency.rs` with
@@ -19,7 +19,7 @@ use dragline::rig::reference_rig;
 use dragline::settle::{find_preset, Command, Simulator};
 use serde_json::Value;
 
-/// Static vs dynamic equilibrium: both pass the same rest check; measured 1.3e-4° at most over
+/// Static vs dynamic equilibrium: both meet the same rest criterion; measured 1.3e-4° at most over
 /// the chart points (`tests/statics_chart.rs`).
 const SAME_CARRY_DEG: f64 = 0.01;
 

@@ -2,7 +2,7 @@
 
 use super::point::ChartPoint;
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
-use crate::settle::{Command, CommandError, Method, SimError, Simulator};
+use crate::settle::{Command, CommandError, Method, RestCheck, SimError, Simulator};
 use crate::statics::StaticOptions;
 use crate::units::FT;
 use rayon::prelude::*;
@@ -20,8 +20,9 @@ pub struct ChartSpec {
     /// Payload in the bucket; `None`: the rig file's.
     pub payload: Option<Payload>,
     /// How every point's equilibrium is found: [`Method::Static`] runs
-    /// `Simulator::settle_static` (the static solve, warm from the previous point, cold from
-    /// slack if that fails, then the rest check held for `rest_hold_s`); [`Method::Dynamic`]
+    /// `Simulator::settle_static_with` with `RestCheck::Hold` (the static solve, warm from the
+    /// previous point, cold from slack if that fails, then the rest check held for
+    /// `rest_hold_s`); [`Method::Dynamic`]
     /// runs `Simulator::settle` (the damped RK4 settle from the previous point's rest).
     pub method: Method,
     /// How long the rest check must hold (s); `None`: the rig's `settle.rest_hold_s` (the
@@ -169,7 +170,7 @@ fn cycle(
             })?;
         }
         match spec.method {
-            Method::Static => sim.settle_static(&opts),
+            Method::Static => sim.settle_static_with(&opts, RestCheck::Hold),
             Method::Dynamic => sim.settle(),
         };
         let p = ChartPoint::from_equilibrium(&sim.equilibrium());

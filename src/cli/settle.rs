@@ -27,7 +27,7 @@ pub struct SettleArgs {
     #[arg(long)]
     pub json: bool,
     /// `dynamic`: the paper's damped settle loop from a slack start; `static`: solve the static
-    /// equilibrium directly (Newton), then confirm it with the settle loop's rest check.
+    /// equilibrium directly (Newton), then certify it at rest (balanced and stable).
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Dynamic)]
     pub method: Method,
 }
@@ -123,7 +123,16 @@ pub fn print_human(source: &str, eq: &Equilibrium) {
         "NOT CONVERGED"
     };
     if let Some(n) = r.static_iterations {
-        println!("static:  equilibrium solved directly ({n} iterations), then held by the settle loop's rest check:");
+        match &r.certificate {
+            Some(c) if c.at_rest() => println!(
+                "static:  equilibrium solved directly ({n} iterations), certified at rest: residual {:.2e} of weight (at {}), stiffness positive definite, smallest omega^2 {}",
+                c.residual,
+                c.worst_mass,
+                c.smallest_eigenvalue_s2
+                    .map_or_else(|| "not estimated".to_owned(), |w| format!("{w:.4e} 1/s^2"))
+            ),
+            _ => println!("static:  equilibrium solved directly ({n} iterations), then held by the settle loop's rest check:"),
+        }
     }
     println!(
         "settle:  {state}: {:.3} s simulated, {} RK4 steps of {:.2} us (limited by {}), wall {:.3} s",

@@ -13,9 +13,10 @@ pub enum Method {
     #[default]
     Dynamic,
     /// The static solve (`statics::solve`, Newton with a robust fallback, warm from the current
-    /// state), then the settle loop's own rest check with f_T = 0 for the rig's rest hold:
-    /// milliseconds per settle, no transient (the state jumps). If the solve fails, the dynamic
-    /// settle carries on from the current state.
+    /// state), then the rest certificate (`statics::certify`: the rest criterion's residual, and
+    /// a positive-definite reduced stiffness, so a stable equilibrium): milliseconds per settle,
+    /// no transient (the state jumps). If the solve fails or the certificate refuses, the
+    /// dynamic settle carries on from the current state.
     Static,
 }
 

@@ -21,7 +21,8 @@ pub use factory::{dynamic_relaxation, merged_spec, static_path, EngineFactory};
 pub use method::{Method, UnknownMethod};
 pub use schedule::{Command, CommandError, Knot, Schedule};
 pub use simulator::{
-    find_preset, Equilibrium, Outcome, SettleReport, SimError, Simulator, Transient, Unreachable,
+    find_preset, Equilibrium, Outcome, RestCheck, SettleReport, SimError, Simulator, Transient,
+    Unreachable,
 };
 pub use static_path::StaticPath;
 pub use time_factor::{Phase, TimeFactor};

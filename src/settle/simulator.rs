@@ -9,6 +9,7 @@ use super::time_factor::{Phase, TimeFactor};
 use crate::model::initial::slack_state;
 use crate::model::{stable_time_step, Drive, Motion, Pose, Scratch, System, TimeStep};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
+use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
 use serde::Serialize;
 
 /// How a settle ended.
@@ -48,6 +49,24 @@ pub struct SettleReport {
     pub method: Method,
     /// Iterations of the static solve, for the `static` method.
     pub static_iterations: Option<usize>,
+    /// The rest certificate of the static solution (docs/model.md §11), when the static method
+    /// certified it: balanced and stable. A refused one is kept too; the dynamic settle then
+    /// carried on from the state before the solve and its rest hold accepted the answer.
+    pub certificate: Option<Certificate>,
+}
+
+/// How the static method confirms a solved state at rest before reporting it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RestCheck {
+    /// The rest certificate (`statics::certify`, docs/model.md §11): the rest criterion of §7
+    /// met by the real model's loads at zero velocity, and the reduced tangent stiffness
+    /// positive definite. No step is taken. A refused state is not used: the dynamic settle
+    /// carries on from the state before the solve.
+    #[default]
+    Certificate,
+    /// The settle loop's rest hold (§7): f_T = 0, stepped with the real masses until the rest
+    /// criterion has held for `settle.rest_hold_s` (0.1 s simulated in the reference rig).
+    Hold,
 }
 
 /// A state the rig should not be left in, found after the settle.
@@ -128,6 +147,7 @@ pub struct Simulator {
     motion: Motion,
     diverged: bool,
     static_iterations: Option<usize>,
+    certificate: Option<Certificate>,
 }
 
 fn knot(t_s: f64, c: &Command) -> Knot {
@@ -196,6 +216,7 @@ impl Simulator {
             motion: Motion::default(),
             diverged: false,
             static_iterations: None,
+            certificate: None,
             schedule,
             preset,
             sys,
@@ -314,6 +335,7 @@ impl Simulator {
         self.steps = 0;
         self.diverged = false;
         self.static_iterations = None;
+        self.certificate = None;
         self.ctl.restart();
         // The step must resolve the stiffest element over the whole move: check both ends.
         let a = stable_time_step(
@@ -399,35 +421,88 @@ impl Simulator {
     }
 
     /// The fast path: solve the static equilibrium of the current command directly
-    /// (`statics::solve`, Newton with a robust fallback, warm-started from the current state),
-    /// put the simulator there with the ropes at their commanded lengths, then confirm it with the
-    /// settle loop's own rest check (f_T = 0, the rig's rest hold). The report says `converged`
-    /// only if that check passes; otherwise the dynamic settle continues from there.
-    pub fn settle_static(&mut self, opts: &crate::statics::StaticOptions) -> SettleReport {
-        self.place_static(opts);
+    /// (`statics::solve`, Newton with a robust fallback, warm-started from the current state)
+    /// and certify it at rest ([`RestCheck::Certificate`]): no step is taken. The report says
+    /// `converged` and carries the certificate; if the solve fails or the certificate refuses,
+    /// the dynamic settle continues from the state before the solve.
+    pub fn settle_static(&mut self, opts: &StaticOptions) -> SettleReport {
+        self.settle_static_with(opts, RestCheck::Certificate)
+    }
+
+    /// [`Simulator::settle_static`] with the rest confirmed as `check` says.
+    pub fn settle_static_with(&mut self, opts: &StaticOptions, check: RestCheck) -> SettleReport {
+        self.place_static_with(opts, check);
         self.settle()
     }
 
     /// The first half of [`Simulator::settle_static`]: solve the current command's static
-    /// equilibrium and put the simulator there, at the end of its move, with the rest check
-    /// starting now. Returns whether a solution was found; if not, nothing changes and stepping
-    /// continues the dynamic settle. Stepping afterwards (to `done`) is the rest check.
-    pub fn place_static(&mut self, opts: &crate::statics::StaticOptions) -> bool {
+    /// equilibrium, certify it and put the simulator there at rest, at the end of its move.
+    /// Returns whether it did; if not, nothing changes but the report's certificate, and
+    /// stepping continues the dynamic settle.
+    pub fn place_static(&mut self, opts: &StaticOptions) -> bool {
+        self.place_static_with(opts, RestCheck::Certificate)
+    }
+
+    /// [`Simulator::place_static`] with the rest confirmed as `check` says: for
+    /// [`RestCheck::Hold`] the state is put there with the rest check starting now, and
+    /// stepping afterwards (to `done`) is the hold.
+    pub fn place_static_with(&mut self, opts: &StaticOptions, check: RestCheck) -> bool {
         let target = self.command;
         let end = self.schedule.end_s().max(self.t_s);
-        let drive = self.drive(end, 0.0);
-        let solved = crate::statics::solve(&self.sys, &drive, &self.y, opts)
-            .or_else(|_| crate::statics::solve_cold(&self.sys, &drive, opts));
+        let drive = self.sys.held(
+            target.hoist_length_m,
+            target.drag_length_m,
+            target.boom_azimuth_rad,
+        );
+        let solved = solve(&self.sys, &drive, &self.y, opts)
+            .or_else(|_| solve_cold(&self.sys, &drive, opts));
         let Ok(sol) = solved else {
             return false;
         };
+        if check == RestCheck::Certificate {
+            let Ok(cert) = certify(
+                &self.sys,
+                &drive,
+                &sol.state,
+                self.settle.rest_force_residual,
+            ) else {
+                return false;
+            };
+            // The rest criterion by the real model's loads too (its global balance included).
+            self.sys
+                .real_loads(&drive, &sol.state, &mut self.sc_stage, None);
+            let motion = self.sys.motion(&sol.state, &self.sc_stage);
+            let at_rest = cert.at_rest() && TimeFactor::quiet(&motion, &self.settle, 1.0);
+            self.certificate = Some(cert);
+            if !at_rest {
+                return false;
+            }
+            self.motion = motion;
+        }
         self.static_iterations = Some(sol.iterations);
         self.y.copy_from_slice(&sol.state);
         self.good.copy_from_slice(&sol.state);
         self.t_s = end;
         self.schedule = Schedule::hold(knot(end, &target));
-        self.ctl.check_now(end);
+        match check {
+            RestCheck::Certificate => self.ctl.accept(end),
+            RestCheck::Hold => self.ctl.check_now(end),
+        }
         true
+    }
+
+    /// The settle loop's rest hold of the current state, now (docs/model.md §7): f_T = 0,
+    /// stepped with the real masses until the rest criterion has held for `settle.rest_hold_s`
+    /// (true) or has failed after the check's 0.1 s (false: f_T is raised again, as in a
+    /// settle, and stepping continues the dynamic settle).
+    pub fn hold_rest(&mut self) -> bool {
+        self.ctl.check_now(self.t_s);
+        while !self.done() && self.step() {
+            if !matches!(self.ctl.phase, Phase::Check { .. }) {
+                break;
+            }
+        }
+        self.ctl.at_rest()
     }
 
     /// Step for `seconds` of simulated time whatever the phase (a manoeuvre's time history).
@@ -473,6 +548,7 @@ impl Simulator {
                 Method::Dynamic
             },
             static_iterations: self.static_iterations,
+            certificate: self.certificate.clone(),
         }
     }
 

@@ -1,6 +1,6 @@
 //! The static fast path as a settle engine: each command's equilibrium solved directly, then
-//! confirmed by the settle loop's own rest check, stepped in the caller's chunks like the
-//! dynamic settle ([`crate::settle::Method::Static`]).
+//! certified at rest, in the caller's chunks like the dynamic settle
+//! ([`crate::settle::Method::Static`]).
 
 use super::engine::SettleEngine;
 use super::schedule::{Command, CommandError};
@@ -10,9 +10,10 @@ use crate::rig::{ArtificialPreset, RigSpec, SettleSpec};
 use crate::statics::StaticOptions;
 
 /// The static fast path: each command's equilibrium solved directly (`statics::solve`, warm from
-/// the current state) and then confirmed by the settle loop's own rest check (f_T = 0, the rig's
-/// rest hold), stepped in the worker's chunks like the dynamic settle. If the solve fails, the
-/// dynamic settle carries on from the current state. No reeling transient: the state jumps.
+/// the current state) and certified at rest (`statics::certify`: the rest criterion's residual
+/// and a positive-definite reduced stiffness, docs/model.md §11), in the worker's first chunk.
+/// If the solve fails or the certificate refuses, the dynamic settle carries on from the current
+/// state, stepped in the worker's chunks. No reeling transient: the state jumps.
 #[derive(Clone)]
 pub struct StaticPath {
     sim: Simulator,

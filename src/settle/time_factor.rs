@@ -147,7 +147,7 @@ impl TimeFactor {
 
     /// Whether `m` meets the rest tolerances, scaled by `k`. The residual bound holds for every
     /// mass and for their sum, so an accepted state also balances globally to the same bound.
-    fn quiet(m: &Motion, spec: &SettleSpec, k: f64) -> bool {
+    pub(crate) fn quiet(m: &Motion, spec: &SettleSpec, k: f64) -> bool {
         Self::still(m, spec, k)
             && m.force_residual < k * spec.rest_force_residual
             && m.net_force_residual < k * spec.rest_force_residual
@@ -282,6 +282,14 @@ impl TimeFactor {
     pub fn check_now(&mut self, t: f64) {
         self.phase = Phase::Check { t0_s: t };
         self.quiet_since_s = None;
+        self.f_t = 0.0;
+    }
+
+    /// Accept the state as at rest now, with f_T = 0 (a static solution that passed the rest
+    /// certificate, docs/model.md §11).
+    pub fn accept(&mut self, t: f64) {
+        self.phase = Phase::Rest { t_s: t };
+        self.quiet_since_s = Some(t);
         self.f_t = 0.0;
     }
 
