@@ -1,4 +1,5 @@
-//! Engine benchmarks: one RK4 step, 200 simulator steps (a step-bound re-check among them), a
+//! Engine benchmarks: one RK4 step, the step bound (allocating and in preallocated rows), 200
+//! simulator steps (a step-bound re-check among them), a
 //! cold settle and a warm-started settle (a 0.5 ft drag step) of the reference rig at the
 //! paper's example, and the static method (`settle_static`) at the paper's 26.25 ft / 14.6 ft
 //! command with each rest check: the 0.1 s real-mass hold and the rest certificate.
@@ -7,7 +8,7 @@
 //! RK4 steps, and the medians of the static method both ways, paired in the same process.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use dragline::model::Drive;
+use dragline::model::{stable_time_step, step_bound, Drive, StepScratch};
 use dragline::rig::reference_rig;
 use dragline::settle::rk4::Rk4;
 use dragline::settle::{Command, RestCheck, Simulator};
@@ -136,6 +137,21 @@ fn bench(c: &mut Criterion) {
         let dt = base.report().time_step.dt_s;
         g.bench_function("rk4_step", |bch| {
             bch.iter(|| black_box(rk.step(&sys, [&d, &d, &d], dt, &mut y, &mut a, &mut b)))
+        });
+    }
+    // The step bound alone: with rows of its own and the limiting member named (what every
+    // re-check did before), and in preallocated rows, named only when reported (what it does).
+    {
+        let sys = base.sys.clone();
+        let y = base.state().to_vec();
+        let d = base.current_drive();
+        let safety = base.settle_spec().time_step_safety;
+        g.bench_function("step_bound_allocating", |bch| {
+            bch.iter(|| black_box(stable_time_step(&sys, &d, black_box(&y), safety)))
+        });
+        let mut sc = StepScratch::new(&sys);
+        g.bench_function("step_bound_scratch", |bch| {
+            bch.iter(|| black_box(step_bound(&sys, &d, black_box(&y), safety, &mut sc)))
         });
     }
     // 200 simulator steps while the drag rope reels in: the step bound is re-checked once

@@ -13,5 +13,5 @@ pub mod system;
 pub type Vec3 = nalgebra::Vector3<f64>;
 
 pub use report::{Attitude, Balance, BodyPose, MachineLoad, Pose, SegmentLoads};
-pub use step::{stable_time_step, TimeStep};
+pub use step::{stable_time_step, step_bound, Limiter, StepBound, StepScratch, TimeStep};
 pub use system::{Drive, Motion, Scratch, System};

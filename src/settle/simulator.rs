@@ -7,7 +7,9 @@ use super::rk4::Rk4;
 use super::schedule::{Command, CommandError, Knot, Schedule};
 use super::time_factor::{Phase, TimeFactor};
 use crate::model::initial::slack_state;
-use crate::model::{stable_time_step, Drive, Motion, Pose, Scratch, System, TimeStep};
+use crate::model::{
+    step_bound, Drive, Limiter, Motion, Pose, Scratch, StepBound, StepScratch, System, TimeStep,
+};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
 use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
 use serde::Serialize;
@@ -140,7 +142,10 @@ pub struct Simulator {
     rk: Rk4,
     sc: Scratch,
     sc_stage: Scratch,
-    step: TimeStep,
+    /// The step in use; named for reports only (`StepBound::time_step`).
+    step: StepBound,
+    /// Rows of the step bound, re-checked every `GUARD_EVERY` steps without allocating.
+    bound: StepScratch,
     command: Command,
     command_t_s: f64,
     steps: u64,
@@ -205,11 +210,12 @@ impl Simulator {
             good: vec![],
             t_s: 0.0,
             ctl: TimeFactor::new(&preset),
-            step: TimeStep {
+            step: StepBound {
                 dt_s: 0.0,
                 omega_max_rad_s: 0.0,
-                limited_by: String::new(),
+                limited_by: Limiter::Segment(0),
             },
+            bound: StepScratch::new(&sys),
             command: *initial,
             command_t_s: 0.0,
             steps: 0,
@@ -338,18 +344,20 @@ impl Simulator {
         self.certificate = None;
         self.ctl.restart();
         // The step must resolve the stiffest element over the whole move: check both ends.
-        let a = stable_time_step(
+        let a = step_bound(
             &self.sys,
             &self.drive(self.t_s, 0.0),
             &self.y,
             self.settle.time_step_safety,
+            &mut self.bound,
         );
         let end = self.schedule.end_s();
-        let b = stable_time_step(
+        let b = step_bound(
             &self.sys,
             &self.drive(end, 0.0),
             &self.y,
             self.settle.time_step_safety,
+            &mut self.bound,
         );
         self.step = if a.dt_s <= b.dt_s { a } else { b };
     }
@@ -381,7 +389,13 @@ impl Simulator {
             // A sliding sheave split shortens one side: shrink the step if it now must be
             // smaller (never grow it within a settle).
             let d = self.drive(self.t_s, 0.0);
-            let now = stable_time_step(&self.sys, &d, &self.y, self.settle.time_step_safety);
+            let now = step_bound(
+                &self.sys,
+                &d,
+                &self.y,
+                self.settle.time_step_safety,
+                &mut self.bound,
+            );
             if now.dt_s < self.step.dt_s {
                 self.step = now;
             }
@@ -538,7 +552,7 @@ impl Simulator {
             simulated_time_s: self.elapsed(),
             time_to_rest_after_move_s: rest_t,
             steps: self.steps,
-            time_step: self.step.clone(),
+            time_step: self.step.time_step(&self.sys),
             preset: self.preset.name.clone(),
             motion: self.motion,
             wall_time_s: 0.0,
