@@ -7,8 +7,11 @@ use super::rk4::Rk4;
 use super::schedule::{Command, CommandError, Knot, Schedule};
 use super::time_factor::{Phase, TimeFactor};
 use crate::model::initial::slack_state;
-use crate::model::{stable_time_step, Drive, Motion, Pose, Scratch, System, TimeStep};
+use crate::model::{
+    step_bound, Drive, Limiter, Motion, Pose, Scratch, StepBound, StepScratch, System, TimeStep,
+};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
+use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
 use serde::Serialize;
 
 /// How a settle ended.
@@ -48,6 +51,24 @@ pub struct SettleReport {
     pub method: Method,
     /// Iterations of the static solve, for the `static` method.
     pub static_iterations: Option<usize>,
+    /// The rest certificate of the static solution (docs/model.md §11), when the static method
+    /// certified it: balanced and stable. A refused one is kept too; the dynamic settle then
+    /// carried on from the state before the solve and its rest hold accepted the answer.
+    pub certificate: Option<Certificate>,
+}
+
+/// How the static method confirms a solved state at rest before reporting it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RestCheck {
+    /// The rest certificate (`statics::certify`, docs/model.md §11): the rest criterion of §7
+    /// met by the real model's loads at zero velocity, and the reduced tangent stiffness
+    /// positive definite. No step is taken. A refused state is not used: the dynamic settle
+    /// carries on from the state before the solve.
+    #[default]
+    Certificate,
+    /// The settle loop's rest hold (§7): f_T = 0, stepped with the real masses until the rest
+    /// criterion has held for `settle.rest_hold_s` (0.1 s simulated in the reference rig).
+    Hold,
 }
 
 /// A state the rig should not be left in, found after the settle.
@@ -125,13 +146,17 @@ pub struct Simulator {
     rk: Rk4,
     sc: Scratch,
     sc_stage: Scratch,
-    step: TimeStep,
+    /// The step in use; named for reports only (`StepBound::time_step`).
+    step: StepBound,
+    /// Rows of the step bound, re-checked every `GUARD_EVERY` steps without allocating.
+    bound: StepScratch,
     command: Command,
     command_t_s: f64,
     steps: u64,
     motion: Motion,
     diverged: bool,
     static_iterations: Option<usize>,
+    certificate: Option<Certificate>,
 }
 
 fn knot(t_s: f64, c: &Command) -> Knot {
@@ -189,17 +214,19 @@ impl Simulator {
             good: vec![],
             t_s: 0.0,
             ctl: TimeFactor::new(&preset),
-            step: TimeStep {
+            step: StepBound {
                 dt_s: 0.0,
                 omega_max_rad_s: 0.0,
-                limited_by: String::new(),
+                limited_by: Limiter::Segment(0),
             },
+            bound: StepScratch::new(&sys),
             command: *initial,
             command_t_s: 0.0,
             steps: 0,
             motion: Motion::default(),
             diverged: false,
             static_iterations: None,
+            certificate: None,
             schedule,
             preset,
             sys,
@@ -318,20 +345,23 @@ impl Simulator {
         self.steps = 0;
         self.diverged = false;
         self.static_iterations = None;
+        self.certificate = None;
         self.ctl.restart();
         // The step must resolve the stiffest element over the whole move: check both ends.
-        let a = stable_time_step(
+        let a = step_bound(
             &self.sys,
             &self.drive(self.t_s, 0.0),
             &self.y,
             self.settle.time_step_safety,
+            &mut self.bound,
         );
         let end = self.schedule.end_s();
-        let b = stable_time_step(
+        let b = step_bound(
             &self.sys,
             &self.drive(end, 0.0),
             &self.y,
             self.settle.time_step_safety,
+            &mut self.bound,
         );
         self.step = if a.dt_s <= b.dt_s { a } else { b };
     }
@@ -363,7 +393,13 @@ impl Simulator {
             // A sliding sheave split shortens one side: shrink the step if it now must be
             // smaller (never grow it within a settle).
             let d = self.drive(self.t_s, 0.0);
-            let now = stable_time_step(&self.sys, &d, &self.y, self.settle.time_step_safety);
+            let now = step_bound(
+                &self.sys,
+                &d,
+                &self.y,
+                self.settle.time_step_safety,
+                &mut self.bound,
+            );
             if now.dt_s < self.step.dt_s {
                 self.step = now;
             }
@@ -413,44 +449,99 @@ impl Simulator {
     }
 
     /// The fast path: solve the static equilibrium of the current command directly
-    /// (`statics::solve`, Newton with a robust fallback, warm-started from the current state),
-    /// put the simulator there with the ropes at their commanded lengths, then confirm it with the
-    /// settle loop's own rest check (f_T = 0, the rig's rest hold). The report says `converged`
-    /// only if that check passes; otherwise the dynamic settle continues from there.
-    pub fn settle_static(&mut self, opts: &crate::statics::StaticOptions) -> SettleReport {
-        self.settle_static_with(opts, &|_| {})
+    /// (`statics::solve`, Newton with a robust fallback, warm-started from the current state)
+    /// and certify it at rest ([`RestCheck::Certificate`]): no step is taken. The report says
+    /// `converged` and carries the certificate; if the solve fails or the certificate refuses,
+    /// the dynamic settle continues from the state before the solve.
+    pub fn settle_static(&mut self, opts: &StaticOptions) -> SettleReport {
+        self.settle_static_with(opts, RestCheck::Certificate)
     }
 
-    /// [`Simulator::settle_static`] with `progress` as in [`Simulator::settle_with`].
-    pub fn settle_static_with(
+    /// [`Simulator::settle_static`] with the rest confirmed as `check` says.
+    pub fn settle_static_with(&mut self, opts: &StaticOptions, check: RestCheck) -> SettleReport {
+        self.settle_static_reporting(opts, check, &|_| {})
+    }
+
+    /// [`Simulator::settle_static_with`], calling `progress` as [`Simulator::settle_with`] does
+    /// whenever it steps (the hold, or the dynamic settle after a refusal).
+    pub fn settle_static_reporting(
         &mut self,
-        opts: &crate::statics::StaticOptions,
+        opts: &StaticOptions,
+        check: RestCheck,
         progress: &dyn Fn(f64),
     ) -> SettleReport {
-        self.place_static(opts);
+        self.place_static_with(opts, check);
         self.settle_with(progress)
     }
 
     /// The first half of [`Simulator::settle_static`]: solve the current command's static
-    /// equilibrium and put the simulator there, at the end of its move, with the rest check
-    /// starting now. Returns whether a solution was found; if not, nothing changes and stepping
-    /// continues the dynamic settle. Stepping afterwards (to `done`) is the rest check.
-    pub fn place_static(&mut self, opts: &crate::statics::StaticOptions) -> bool {
+    /// equilibrium, certify it and put the simulator there at rest, at the end of its move.
+    /// Returns whether it did; if not, nothing changes but the report's certificate, and
+    /// stepping continues the dynamic settle.
+    pub fn place_static(&mut self, opts: &StaticOptions) -> bool {
+        self.place_static_with(opts, RestCheck::Certificate)
+    }
+
+    /// [`Simulator::place_static`] with the rest confirmed as `check` says: for
+    /// [`RestCheck::Hold`] the state is put there with the rest check starting now, and
+    /// stepping afterwards (to `done`) is the hold.
+    pub fn place_static_with(&mut self, opts: &StaticOptions, check: RestCheck) -> bool {
         let target = self.command;
         let end = self.schedule.end_s().max(self.t_s);
-        let drive = self.drive(end, 0.0);
-        let solved = crate::statics::solve(&self.sys, &drive, &self.y, opts)
-            .or_else(|_| crate::statics::solve_cold(&self.sys, &drive, opts));
+        let drive = self.sys.held(
+            target.hoist_length_m,
+            target.drag_length_m,
+            target.boom_azimuth_rad,
+        );
+        let solved = solve(&self.sys, &drive, &self.y, opts)
+            .or_else(|_| solve_cold(&self.sys, &drive, opts));
         let Ok(sol) = solved else {
             return false;
         };
+        if check == RestCheck::Certificate {
+            let Ok(cert) = certify(
+                &self.sys,
+                &drive,
+                &sol.state,
+                self.settle.rest_force_residual,
+            ) else {
+                return false;
+            };
+            // The rest criterion by the real model's loads too (its global balance included).
+            self.sys
+                .real_loads(&drive, &sol.state, &mut self.sc_stage, None);
+            let motion = self.sys.motion(&sol.state, &self.sc_stage);
+            let at_rest = cert.at_rest() && TimeFactor::quiet(&motion, &self.settle, 1.0);
+            self.certificate = Some(cert);
+            if !at_rest {
+                return false;
+            }
+            self.motion = motion;
+        }
         self.static_iterations = Some(sol.iterations);
         self.y.copy_from_slice(&sol.state);
         self.good.copy_from_slice(&sol.state);
         self.t_s = end;
         self.schedule = Schedule::hold(knot(end, &target));
-        self.ctl.check_now(end);
+        match check {
+            RestCheck::Certificate => self.ctl.accept(end),
+            RestCheck::Hold => self.ctl.check_now(end),
+        }
         true
+    }
+
+    /// The settle loop's rest hold of the current state, now (docs/model.md §7): f_T = 0,
+    /// stepped with the real masses until the rest criterion has held for `settle.rest_hold_s`
+    /// (true) or has failed after the check's 0.1 s (false: f_T is raised again, as in a
+    /// settle, and stepping continues the dynamic settle).
+    pub fn hold_rest(&mut self) -> bool {
+        self.ctl.check_now(self.t_s);
+        while !self.done() && self.step() {
+            if !matches!(self.ctl.phase, Phase::Check { .. }) {
+                break;
+            }
+        }
+        self.ctl.at_rest()
     }
 
     /// Step for `seconds` of simulated time whatever the phase (a manoeuvre's time history).
@@ -486,7 +577,7 @@ impl Simulator {
             simulated_time_s: self.elapsed(),
             time_to_rest_after_move_s: rest_t,
             steps: self.steps,
-            time_step: self.step.clone(),
+            time_step: self.step.time_step(&self.sys),
             preset: self.preset.name.clone(),
             motion: self.motion,
             wall_time_s: 0.0,
@@ -496,6 +587,7 @@ impl Simulator {
                 Method::Dynamic
             },
             static_iterations: self.static_iterations,
+            certificate: self.certificate.clone(),
         }
     }
 
