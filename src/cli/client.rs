@@ -6,6 +6,7 @@
 
 use std::time::Duration;
 
+use super::progress::Progress;
 use super::units::{parse_angle, parse_length};
 use super::Failure;
 use clap::Args;
@@ -177,6 +178,29 @@ fn with_session<T>(
     result
 }
 
+/// How often the waiting spinner is redrawn.
+const TICK: Duration = Duration::from_millis(100);
+
+/// Awaits `work` with a spinner on stderr saying what it waits for (`what`), drawn only on a
+/// terminal and only once the wait has taken [`super::progress::SHOW_AFTER`]; cleared when the
+/// answer is in, so the printed answer stays as it is.
+async fn waiting<T>(what: String, work: impl std::future::Future<Output = T>) -> T {
+    let progress = std::sync::Arc::new(Progress::spinner("{spinner} {msg}  {elapsed}"));
+    let ticker = tokio::spawn({
+        let progress = std::sync::Arc::clone(&progress);
+        async move {
+            loop {
+                progress.message(what.clone());
+                tokio::time::sleep(TICK).await;
+            }
+        }
+    });
+    let out = work.await;
+    ticker.abort();
+    progress.clear();
+    out
+}
+
 fn print_json(out: &Output) -> Result<(), Failure> {
     let text = serde_json::to_string(out).map_err(|e| Failure::other(e.to_string()))?;
     println!("{text}");
@@ -259,11 +283,11 @@ fn report(
 pub fn cmd(a: &CmdArgs, ros: &RosArgs) -> Result<(), Failure> {
     let t = &a.target;
     with_session(ros, async |session| {
-        let answer = session
-            .command(t.hoist, t.drag, t.azimuth, t.timeout)
+        let node = session.endpoints().node.clone();
+        let what = format!("waiting for {node} to settle the command");
+        let answer = waiting(what, session.command(t.hoist, t.drag, t.azimuth, t.timeout))
             .await
             .map_err(client_failure)?;
-        let node = session.endpoints().node.clone();
         match &answer {
             Answer::State(s) => report(t.json, &node, answer.verdict(), &s.report.message, Some(s)),
             Answer::Refused(r) => report(t.json, &node, r.verdict, &r.message, None),
@@ -280,11 +304,14 @@ pub fn call_settle(a: &CallSettleArgs, ros: &RosArgs) -> Result<(), Failure> {
             drag_length: t.drag,
             boom_azimuth: t.azimuth,
         };
-        let r = session
-            .call_settle(request, a.service_mapping, t.timeout)
-            .await
-            .map_err(client_failure)?;
         let node = session.endpoints().node.clone();
+        let what = format!("waiting for {node}'s ~/settle reply");
+        let r = waiting(
+            what,
+            session.call_settle(request, a.service_mapping, t.timeout),
+        )
+        .await
+        .map_err(client_failure)?;
         let verdict = service_verdict(&r);
         // A refused request carries an empty state; print the state only when there is one.
         let state =
