@@ -353,7 +353,7 @@ fn feet_and_metres_lists_and_ranges_give_the_same_points() {
 #[test]
 fn bad_input_exits_2_naming_the_argument() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let cases: [(&[&str], &[&str]); 12] = [
+    let cases: [(&[&str], &[&str]); 13] = [
         (
             &["--hoist", "31ft", "--drag", "11ft:15ft:0"],
             &["--drag", "step", "positive"],
@@ -390,6 +390,10 @@ fn bad_input_exits_2_naming_the_argument() {
         (
             &["--hoist", "31ft", "--drag", "12ft", "--threads", "0"],
             &["--threads"],
+        ),
+        (
+            &["--hoist", "31ft", "--drag", "12ft", "--threads", "100000"],
+            &["--threads 100000", "core(s); give at most"],
         ),
         (
             &["--hoist", "100", "--drag", "12ft"],

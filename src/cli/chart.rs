@@ -49,7 +49,7 @@ pub struct ChartArgs {
     /// Directory for chart.csv, chart.json and the pictures (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Threads for the hoist lengths (default: every core).
+    /// Threads for the hoist lengths: 1 up to the machine's cores (default: every core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// `static`: the static solve at every point, checked by the settle loop's rest check;
@@ -240,13 +240,20 @@ fn write(path: &Path, text: &str) -> Result<(), Failure> {
         .map_err(|e| Failure::other(format!("writing {}: {e}", path.display())))
 }
 
+/// `--threads`: at least one and at most the machine's cores (more only add overhead; a
+/// huge count would spend minutes starting threads), every core when not given.
 fn threads(a: &ChartArgs) -> Result<usize, Failure> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     match a.threads {
         Some(0) => Err(Failure::input(
             "--threads 0: give at least one thread (or leave it out for every core)",
         )),
+        Some(n) if n > cores => Err(Failure::input(format!(
+            "--threads {n}: this machine has {cores} core(s); give at most {cores} \
+             (or leave it out for every core)"
+        ))),
         Some(n) => Ok(n),
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+        None => Ok(cores),
     }
 }
 
