@@ -91,13 +91,13 @@ async fn announce(
     resolver: &NameResolver,
     domain_id: u16,
     settings: &Settings,
-    ros: &RosArgs,
+    rosout: bool,
 ) {
     let text = banner::banner(&BannerInfo {
         resolver,
         domain_id,
         settings,
-        rosout: ros.rosout_logs != Some(false),
+        rosout,
         recording: outputs
             .recording()
             .file()
@@ -172,6 +172,8 @@ pub async fn run(
 
     let resolver = ros.name_resolver(interface::NODE_NAME, interface::NAMESPACE)?;
     let fqn = resolver.fully_qualified_node_name();
+    // `/rosout` unless `--disable-rosout-logs`: for its publisher and for the banner.
+    let rosout = ros.rosout_logs != Some(false);
     let overrides = ros.parameter_overrides(&fqn);
     let (settings, unknown) =
         params::startup_settings(args.rig.as_deref(), args.preset.as_deref(), &overrides)?;
@@ -208,14 +210,7 @@ pub async fn run(
     if let Some(handle) = recording.handle() {
         tap.attach(Arc::new(handle));
     }
-    let mut outputs = Outputs::create(
-        &mut node,
-        &resolver,
-        &settings,
-        &tap,
-        ros.rosout_logs != Some(false),
-        recording,
-    )?;
+    let mut outputs = Outputs::create(&mut node, &resolver, &settings, &tap, rosout, recording)?;
     for name in unknown {
         outputs
             .rosout()
@@ -260,7 +255,7 @@ pub async fn run(
         &resolver,
         env.domain_id,
         &settings::read(&settings),
-        ros,
+        rosout,
     )
     .await;
 
