@@ -10,6 +10,7 @@ pub mod catenary;
 pub mod chart;
 pub mod measured;
 pub mod model;
+pub mod ranges;
 pub mod rig;
 pub mod settle;
 pub mod statics;

@@ -154,6 +154,16 @@ const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
         &["25 ", "[0, 20] kg"]),
     (&["--hoist", "8", "--drag", "4.6", "--payload-mass", "5", "--payload-cg", "0,0,30"],
         "--payload-cg", &["30 ", "payload_cg.z", "within 10 m"]),
+    // Settle options: each against its one range (src/ranges.rs), shown short.
+    (&["--hoist", "8", "--drag", "4.6", "--rest-speed", "1e308"], "--rest-speed",
+        &["1e308 m/s", "[1e-9, 0.01] m/s"]),
+    (&["--hoist", "8", "--drag", "4.6", "--rest-angular-rate", "5e-324"], "--rest-angular-rate",
+        &["5e-324 rad/s", "[1e-9, 0.01]"]),
+    (&["--hoist", "8", "--drag", "4.6", "--rest-residual", "1e308"], "--rest-residual",
+        &["1e308", "not an equilibrium"]),
+    (&["--hoist", "8", "--drag", "4.6", "--rest-hold", "0"], "--rest-hold", &["[0.001, 10] s"]),
+    (&["--hoist", "8", "--drag", "4.6", "--max-time", "1e9"], "--max-time",
+        &["1e9 s", "[0.001, 3600] s"]),
 ];
 
 #[test]

@@ -4,6 +4,9 @@ use super::units::parse_length;
 use super::Failure;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
+use dragline::ranges::{
+    Range, MAX_TIME, REST_ANGULAR_RATE, REST_FORCE_RESIDUAL, REST_HOLD, REST_SPEED,
+};
 use dragline::rig::{load_rig_file, reference_rig, ArtificialPreset, Payload, RigSpec};
 use dragline::settle::{find_preset, CommandError, Method, Problem};
 use std::path::{Path, PathBuf};
@@ -131,14 +134,12 @@ pub struct RigArgs {
     pub max_time: Option<f64>,
 }
 
-fn positive(name: &str, v: Option<f64>, slot: &mut f64) -> Result<(), Failure> {
+/// `--name`'s value, if given, checked against its range into `slot`.
+fn in_range(name: &str, v: Option<f64>, range: Range, slot: &mut f64) -> Result<(), Failure> {
     if let Some(x) = v {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(Failure::input(format!(
-                "--{name} = {x}: must be a positive number"
-            )));
-        }
-        *slot = x;
+        *slot = range
+            .check(x)
+            .map_err(|e| Failure::input(format!("--{name} {e}")))?;
     }
     Ok(())
 }
@@ -151,19 +152,26 @@ impl RigArgs {
             None => reference_rig(),
         };
         let s = &mut rig.settle;
-        positive("rest-speed", self.rest_speed, &mut s.rest_speed_m_s)?;
-        positive(
+        in_range(
+            "rest-speed",
+            self.rest_speed,
+            REST_SPEED,
+            &mut s.rest_speed_m_s,
+        )?;
+        in_range(
             "rest-angular-rate",
             self.rest_angular_rate,
+            REST_ANGULAR_RATE,
             &mut s.rest_angular_rate_rad_s,
         )?;
-        positive(
+        in_range(
             "rest-residual",
             self.rest_residual,
+            REST_FORCE_RESIDUAL,
             &mut s.rest_force_residual,
         )?;
-        positive("rest-hold", self.rest_hold, &mut s.rest_hold_s)?;
-        positive("max-time", self.max_time, &mut s.max_time_s)?;
+        in_range("rest-hold", self.rest_hold, REST_HOLD, &mut s.rest_hold_s)?;
+        in_range("max-time", self.max_time, MAX_TIME, &mut s.max_time_s)?;
         let preset =
             find_preset(&rig, self.preset.as_deref()).map_err(|e| Failure::input(e.to_string()))?;
         Ok((rig, preset))

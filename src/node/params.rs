@@ -27,6 +27,7 @@ use crate::node::rcl::value::ParamValue;
 use crate::node::settings::{
     read, RecordingSettings, ServiceMappingChoice, Settings, SharedSettings,
 };
+use crate::ranges::{self, show, Range};
 use crate::rig::{load_rig_file, reference_rig, RigError, RigSpec};
 use crate::settle::maneuver::paper_start;
 use crate::settle::{find_preset, Method, SimError};
@@ -56,16 +57,12 @@ impl std::fmt::Display for ParamKind {
 }
 
 /// The rule a double parameter's value must keep.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DoubleRule {
-    /// Finite and > 0 (speeds, tolerances, times).
-    Positive,
-    /// A rate in [0, 1000] Hz, 0 switching it off.
-    Rate,
+    /// In a range of [`crate::ranges`] (speeds, tolerances, times, rates).
+    In(&'static Range),
     /// Finite (lengths and angles).
     Finite,
-    /// Finite and >= 0.
-    NonNegative,
     /// Finite and >= 0, 0 meaning no limit.
     Limit,
 }
@@ -73,23 +70,27 @@ pub enum DoubleRule {
 impl DoubleRule {
     fn holds(self, v: f64) -> bool {
         match self {
-            DoubleRule::Positive => v.is_finite() && v > 0.0,
-            DoubleRule::Rate => v.is_finite() && (0.0..=1000.0).contains(&v),
+            DoubleRule::In(r) => r.contains(v),
             DoubleRule::Finite => v.is_finite(),
-            DoubleRule::NonNegative | DoubleRule::Limit => v.is_finite() && v >= 0.0,
+            DoubleRule::Limit => v.is_finite() && v >= 0.0,
         }
     }
 }
 
 impl std::fmt::Display for DoubleRule {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            DoubleRule::Positive => "must be finite and > 0",
-            DoubleRule::Rate => "must be in [0, 1000] Hz (0: off)",
-            DoubleRule::Finite => "must be finite",
-            DoubleRule::NonNegative => "must be finite and >= 0",
-            DoubleRule::Limit => "must be finite and >= 0 (0: no limit)",
-        })
+        match self {
+            DoubleRule::In(r) => write!(
+                f,
+                "must be in [{}, {}] {}: {}",
+                show(r.lo),
+                show(r.hi),
+                r.unit,
+                r.reason
+            ),
+            DoubleRule::Finite => f.write_str("must be finite"),
+            DoubleRule::Limit => f.write_str("must be finite and >= 0 (0: no limit)"),
+        }
     }
 }
 
@@ -200,7 +201,7 @@ impl ParamDoc {
 
 /// A double parameter: `place` is the [`Settings`] field (through `s`) it reads and writes.
 macro_rules! double {
-    ($name:literal, $unit:literal, $ro:literal, $rule:ident, $meaning:literal, |$s:ident| $place:expr) => {
+    ($name:literal, $unit:literal, $ro:literal, $rule:expr, $meaning:literal, |$s:ident| $place:expr) => {
         ParamDoc {
             name: $name,
             kind: ParamKind::Double,
@@ -210,7 +211,7 @@ macro_rules! double {
             access: Access::Double {
                 get: |$s| $place,
                 set: |$s, v| $place = v,
-                rule: DoubleRule::$rule,
+                rule: $rule,
             },
         }
     };
@@ -263,7 +264,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "reel_speed",
         "m/s",
         false,
-        Positive,
+        DoubleRule::In(&ranges::REEL_SPEED),
         "hoist and drag reel speed a length command moves at",
         |s| s.settle.reel_speed_m_s
     ),
@@ -271,7 +272,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "swing_speed",
         "rad/s",
         false,
-        Positive,
+        DoubleRule::In(&ranges::SWING_SPEED),
         "boom swing speed an azimuth command moves at",
         |s| s.settle.swing_speed_rad_s
     ),
@@ -279,7 +280,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "transient_rate",
         "Hz",
         false,
-        Rate,
+        DoubleRule::In(&ranges::RATE),
         "rate of `~/transient` and `/tf` while settling; 0: off",
         |s| s.transient_rate_hz
     ),
@@ -287,7 +288,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "tf_rate",
         "Hz",
         false,
-        Rate,
+        DoubleRule::In(&ranges::RATE),
         "rate at which the last equilibrium's `/tf` is re-sent; 0: only when it changes",
         |s| s.tf_rate_hz
     ),
@@ -295,7 +296,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "settle.rest_speed",
         "m/s",
         false,
-        Positive,
+        DoubleRule::In(&ranges::REST_SPEED),
         "at rest: every particle and body slower than this",
         |s| s.settle.rest_speed_m_s
     ),
@@ -303,7 +304,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "settle.rest_angular_rate",
         "rad/s",
         false,
-        Positive,
+        DoubleRule::In(&ranges::REST_ANGULAR_RATE),
         "at rest: every body turning slower than this",
         |s| s.settle.rest_angular_rate_rad_s
     ),
@@ -311,7 +312,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "settle.rest_force_residual",
         "1 (of rig weight)",
         false,
-        Positive,
+        DoubleRule::In(&ranges::REST_FORCE_RESIDUAL),
         "at rest: largest net force on any mass below this fraction of the rig weight",
         |s| s.settle.rest_force_residual
     ),
@@ -319,7 +320,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "settle.rest_hold",
         "s",
         false,
-        NonNegative,
+        DoubleRule::In(&ranges::REST_HOLD),
         "simulated time the rest conditions must hold with no artificial load",
         |s| s.settle.rest_hold_s
     ),
@@ -327,7 +328,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "settle.max_time",
         "s",
         false,
-        Positive,
+        DoubleRule::In(&ranges::MAX_TIME),
         "simulated time after which a settle is reported as not converged",
         |s| s.settle.max_time_s
     ),
@@ -357,7 +358,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "initial.hoist_length",
         "m",
         true,
-        Finite,
+        DoubleRule::Finite,
         "hoist length settled at startup",
         |s| s.initial.hoist_length_m
     ),
@@ -365,7 +366,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "initial.drag_length",
         "m",
         true,
-        Finite,
+        DoubleRule::Finite,
         "drag length settled at startup",
         |s| s.initial.drag_length_m
     ),
@@ -373,7 +374,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "initial.boom_azimuth",
         "rad",
         true,
-        Finite,
+        DoubleRule::Finite,
         "boom azimuth settled at startup",
         |s| s.initial.boom_azimuth_rad
     ),
@@ -436,7 +437,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "max_bag_duration",
         "s",
         true,
-        Limit,
+        DoubleRule::Limit,
         "roll over to a new bag file once one spans this long; 0: no limit",
         |s| s.recording.max_bag_duration_s
     ),
@@ -482,7 +483,7 @@ pub enum ParamValueError {
         value: ParameterValue,
     },
     /// A double that breaks its parameter's rule.
-    #[error("parameter '{name}' = {value} {unit}: {rule}")]
+    #[error("parameter '{name}' = {} {unit}: {rule}", show(*.value))]
     Double {
         /// The parameter.
         name: &'static str,
@@ -514,6 +515,14 @@ pub enum ParamValueError {
     EmptyFrame {
         /// The parameter.
         name: &'static str,
+    },
+    /// A frame id longer than [`MAX_FRAME_ID_BYTES`].
+    #[error("parameter '{name}' is {bytes} bytes long; a frame id may have at most {MAX_FRAME_ID_BYTES}")]
+    FrameTooLong {
+        /// The parameter.
+        name: &'static str,
+        /// Its length (bytes).
+        bytes: usize,
     },
     /// A frame id with a leading `/`.
     #[error("parameter '{name}' = '{value}': tf2 frame ids must not start with '/'")]
@@ -630,9 +639,19 @@ impl ServiceMappingChoice {
 }
 
 /// tf2 frame ids: no leading '/', no white space; the world frame must not be empty.
+/// Longest frame id or prefix (bytes): tf2 and viewers show frame ids as labels; 100,000
+/// characters were accepted once and sent in every transform.
+pub const MAX_FRAME_ID_BYTES: usize = 256;
+
 fn check_frame_id(name: &'static str, v: &str, may_be_empty: bool) -> Result<(), ParamValueError> {
     if v.is_empty() && !may_be_empty {
         return Err(ParamValueError::EmptyFrame { name });
+    }
+    if v.len() > MAX_FRAME_ID_BYTES {
+        return Err(ParamValueError::FrameTooLong {
+            name,
+            bytes: v.len(),
+        });
     }
     if v.starts_with('/') {
         return Err(ParamValueError::FrameSlash {
@@ -800,15 +819,20 @@ mod tests {
         };
         assert_eq!(
             refused("reel_speed", ParameterValue::Double(-1.0)),
-            "parameter 'reel_speed' = -1 m/s: must be finite and > 0"
+            "parameter 'reel_speed' = -1 m/s: must be in [0.001, 10] m/s: below 1 mm/s a metre \
+             of rope takes over a quarter of an hour to reel; no dragline drum reels faster \
+             than 10 m/s"
         );
         assert_eq!(
             refused("tf_rate", ParameterValue::Double(2000.0)),
-            "parameter 'tf_rate' = 2000 Hz: must be in [0, 1000] Hz (0: off)"
+            "parameter 'tf_rate' = 2000 Hz: must be in [0, 1000] Hz: 0 switches it off; above 1 \
+             kHz no viewer keeps up"
         );
         assert_eq!(
             refused("settle.rest_hold", ParameterValue::Double(-1.0)),
-            "parameter 'settle.rest_hold' = -1 s: must be finite and >= 0"
+            "parameter 'settle.rest_hold' = -1 s: must be in [0.001, 10] s: under 1 ms is a few \
+             RK4 steps, too short to show rest; the slowest pendulum mode of a rig swings in a \
+             few seconds"
         );
         assert_eq!(
             refused("reel_speed", ParameterValue::Integer(1)),
@@ -847,6 +871,46 @@ mod tests {
     }
 
     #[test]
+    fn extreme_values_of_every_double_parameter_are_refused_and_shown_short() {
+        let mut s = Settings::defaults("").expect("embedded rig");
+        let before = s.settle;
+        for name in [
+            "reel_speed",
+            "swing_speed",
+            "settle.rest_speed",
+            "settle.rest_angular_rate",
+            "settle.rest_force_residual",
+            "settle.rest_hold",
+            "settle.max_time",
+        ] {
+            for v in [5e-324, 1e308, -1.0, 0.0, f64::NAN, f64::INFINITY] {
+                let e = s
+                    .apply(name, &ParameterValue::Double(v), ParamPhase::Runtime)
+                    .expect_err(name)
+                    .to_string();
+                assert!(
+                    e.contains(name) && e.contains("must be in [") && e.len() < 300,
+                    "{e}"
+                );
+            }
+        }
+        assert_eq!(s.settle, before);
+        let long = "x".repeat(100_000);
+        let e = s
+            .apply(
+                "frame_prefix",
+                &ParameterValue::String(long),
+                ParamPhase::Runtime,
+            )
+            .expect_err("a 100,000-byte prefix")
+            .to_string();
+        assert!(
+            e.contains("100000 bytes") && e.contains("at most 256"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn rules_are_checked_and_leave_settings_unchanged() {
         let mut s = Settings::defaults("").expect("embedded rig");
         let before = s.settle;
@@ -858,7 +922,7 @@ mod tests {
             )
             .expect_err("negative speed")
             .to_string();
-        assert!(e.contains("reel_speed") && e.contains("> 0"), "{e}");
+        assert!(e.contains("reel_speed") && e.contains("[0.001, 10]"), "{e}");
         assert!(s
             .apply(
                 "reel_speed",

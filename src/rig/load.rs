@@ -776,18 +776,13 @@ fn parse_settle(s: Option<Child>) -> Result<SettleSpec, RigError> {
     ];
     for (key, slot) in fields {
         if let Some(c) = n.opt(key)? {
-            *slot = c.node().positive()?;
+            *slot = c.node().f64()?;
         }
     }
-    if spec.time_step_safety > 1.0 {
-        return Err(RigError::Invalid {
-            field: join(&s.path, "time_step_safety"),
-            problem: format!(
-                "is {}; above 1 the RK4 step exceeds its stability limit",
-                spec.time_step_safety
-            ),
-        });
-    }
+    spec.check().map_err(|(key, e)| RigError::Invalid {
+        field: join(&s.path, key),
+        problem: format!("= {e}"),
+    })?;
     Ok(spec)
 }
 

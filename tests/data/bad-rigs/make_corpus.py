@@ -282,6 +282,10 @@ bad("time-step-safety", "`settle.time_step_safety` is above 1 (beyond the RK4 st
     setval(R, "settle", "time_step_safety", "1.5"))
 bad("rest-hold-zero", "`settle.rest_hold` is zero",
     setval(R, "settle", "rest_hold", "0"))
+bad("reel-speed-subnormal", "`settle.reel_speed` is 5e-324 m/s (positive, but a reel of centuries)",
+    setval(R, "settle", "reel_speed", "5e-324"))
+bad("rest-speed-huge", "`settle.rest_speed` is 1e308 m/s (would call a moving rig at rest)",
+    setval(R, "settle", "rest_speed", "1e308"))
 bad("payload-above-max", "the payload is heavier than limits.max_payload",
     sub(R, "", "payload: {mass: 0.0,", "payload: {mass: 25.0,"))
 
