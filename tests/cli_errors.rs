@@ -68,7 +68,7 @@ fn field_of(e: &RigError) -> Option<String> {
         | RigError::UnknownPoint { field, .. } => Some(field.clone()),
         RigError::FreeBody { body, .. } => Some(format!("bodies.{body}")),
         RigError::Io { path, .. } => Some(path.clone()),
-        RigError::Yaml { .. } => None,
+        RigError::Yaml { .. } | RigError::Refused { .. } => None,
     }
 }
 
@@ -124,6 +124,36 @@ fn an_unreadable_rig_path_is_refused_naming_the_path() {
             "does not start with the path {p}:\n{stderr}"
         );
         assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    }
+}
+
+#[test]
+fn a_huge_a_deep_or_an_endless_rig_file_is_refused_at_once() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let deep = dir.path().join("deep.yaml");
+    std::fs::write(
+        &deep,
+        format!("a: {}1{}\n", "[".repeat(100_000), "]".repeat(100_000)),
+    )
+    .expect("write");
+    let big = dir.path().join("big.yaml");
+    std::fs::write(&big, format!("# {}\n", "x".repeat(2 << 20))).expect("write");
+    let cases: [(&Path, &[&str]); 3] = [
+        (&deep, &["line 1 nests", "at most 64"]),
+        (&big, &["larger than 1 MiB"]),
+        (Path::new("/dev/zero"), &["larger than 1 MiB"]),
+    ];
+    for (path, says) in cases {
+        let p = path.to_str().expect("UTF-8 path");
+        let started = std::time::Instant::now();
+        let out = settle(&[&GOOD[..], &["--rig", p]].concat());
+        let wall = started.elapsed();
+        let stderr = refused(&out, p);
+        for s in says {
+            assert!(stderr.contains(s), "{p}: no `{s}` in:\n{stderr}");
+        }
+        // Bounded work, not a timing claim: unbounded reads and parses took 20 s to over 300 s.
+        assert!(wall.as_secs() < 10, "{p} took {wall:?}");
     }
 }
 

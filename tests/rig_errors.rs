@@ -30,6 +30,7 @@ fn variant(e: &RigError) -> &'static str {
         RigError::UnknownBody { .. } => "UnknownBody",
         RigError::UnknownPoint { .. } => "UnknownPoint",
         RigError::FreeBody { .. } => "FreeBody",
+        RigError::Refused { .. } => "Refused",
     }
 }
 
@@ -46,7 +47,7 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ("multi-document", "Yaml", &["not valid YAML", "more than one YAML document"]),
     ("duplicate-key", "Yaml", &["at line 11", "duplicate entry", "gravity"]),
     ("alias-bomb", "Yaml", &["not valid YAML", "repetition limit"]),
-    ("deep-nesting", "Yaml", &["at line 2", "recursion limit"]),
+    ("deep-nesting", "Refused", &["line 2 nests 10001 levels deep", "at most 64"]),
     ("binary-garbage", "Yaml", &["at line 2, column 1", "not UTF-8"]),
     // Schema and units.
     ("schema-missing", "Missing", &["`schema`", "missing key"]),

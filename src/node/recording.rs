@@ -56,12 +56,14 @@ pub fn rig_yaml(settings: &Settings) -> String {
     if settings.rig_file.is_empty() {
         REFERENCE_RIG_YAML.to_string()
     } else {
-        std::fs::read_to_string(&settings.rig_file).unwrap_or_else(|e| {
-            format!(
-                "# cannot read {} again for the bag: {e}\n",
-                settings.rig_file
-            )
-        })
+        crate::bounded::read_capped(std::path::Path::new(&settings.rig_file))
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+            .unwrap_or_else(|e| {
+                format!(
+                    "# cannot read {} again for the bag: {e}\n",
+                    settings.rig_file
+                )
+            })
     }
 }
 

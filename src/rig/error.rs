@@ -46,6 +46,10 @@ pub enum RigError {
         body: String,
         why: String,
     },
+    /// Refused before parsing: too large, or nested too deep (`crate::bounded`).
+    Refused {
+        reason: String,
+    },
 }
 
 impl RigError {
@@ -82,6 +86,7 @@ impl RigError {
                 "`{field}` names point `{point}` of `{owner}`, which has no such point (known: {known})"
             ),
             RigError::FreeBody { body, why } => format!("`bodies.{body}` is free: {why}"),
+            RigError::Refused { reason } => format!("refused: {reason}"),
         }
     }
 }

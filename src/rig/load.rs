@@ -4,6 +4,7 @@ use super::error::RigError;
 use super::names::segment_name;
 use super::spec::*;
 use super::yaml::{join, Child, Node};
+use crate::bounded::{read_capped, too_deep, ReadError, MAX_DEPTH};
 use nalgebra::Matrix3;
 use serde_yaml_ng::Value;
 
@@ -30,9 +31,14 @@ pub fn reference_rig() -> RigSpec {
 
 /// Read a rig file from disk.
 pub fn load_rig_file(path: &std::path::Path) -> Result<RigSpec, RigError> {
-    let bytes = std::fs::read(path).map_err(|e| RigError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
+    let bytes = read_capped(path).map_err(|e| match e {
+        ReadError::Io(e) => RigError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        },
+        too_large => RigError::Refused {
+            reason: too_large.to_string(),
+        },
     })?;
     // A file that was read but is not text is a content error, not an I/O one: say where.
     let text = String::from_utf8(bytes).map_err(|e| {
@@ -88,6 +94,13 @@ fn single_document(text: &str) -> Result<Value, RigError> {
 
 /// Parse rig YAML text.
 pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
+    if let Some((line, depth)) = too_deep(text) {
+        return Err(RigError::Refused {
+            reason: format!(
+                "line {line} nests {depth} levels deep; a rig file may nest at most {MAX_DEPTH}"
+            ),
+        });
+    }
     let value = single_document(text)?;
     let root = Node::root(&value);
     if value.is_null() {

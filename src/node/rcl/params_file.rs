@@ -1,5 +1,6 @@
 //! rclcpp params files read into assignments, over a YAML tree that keeps scalars' quoting.
 
+use crate::bounded::{read_capped, too_deep, ReadError, MAX_DEPTH};
 use std::path::Path;
 
 use yaml_rust2::parser::{Event, Parser};
@@ -185,9 +186,20 @@ fn elements<T>(typed: Vec<ParamValue>, pick: fn(ParamValue) -> Option<T>) -> Vec
 /// Reads an rclcpp params file: node keys (possibly nested: `ns: node:`), then
 /// `ros__parameters:`, then parameters with nested keys joined by `.`.
 pub fn parse_params_file(path: &Path) -> Result<Vec<ParamAssignment>, RosArgsError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RosArgsError::ParamsFileIo {
+    let bytes = read_capped(path).map_err(|e| match e {
+        ReadError::Io(source) => RosArgsError::ParamsFileIo {
+            path: path.into(),
+            source,
+        },
+        too_large => RosArgsError::ParamsFile {
+            path: path.into(),
+            line: 0,
+            reason: too_large.to_string(),
+        },
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| RosArgsError::ParamsFileIo {
         path: path.into(),
-        source,
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
     })?;
     parse_params_yaml(&text, path)
 }
@@ -199,6 +211,12 @@ pub fn parse_params_yaml(text: &str, path: &Path) -> Result<Vec<ParamAssignment>
         line,
         reason,
     };
+    if let Some((line, depth)) = too_deep(text) {
+        return Err(err((
+            line,
+            format!("nested {depth} levels deep; a params file may nest at most {MAX_DEPTH}"),
+        )));
+    }
     let mut out = Vec::new();
     match load_yaml(text).map_err(err)? {
         None => {}
