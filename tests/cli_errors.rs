@@ -138,10 +138,26 @@ fn a_huge_a_deep_or_an_endless_rig_file_is_refused_at_once() {
     .expect("write");
     let big = dir.path().join("big.yaml");
     std::fs::write(&big, format!("# {}\n", "x".repeat(2 << 20))).expect("write");
-    let cases: [(&Path, &[&str]); 3] = [
+    let stiff = dir.path().join("stiff.yaml");
+    let rig =
+        dragline::rig::REFERENCE_RIG_YAML.replacen("ea_static: 88964.432", "ea_static: 1e300", 1);
+    assert_ne!(
+        rig,
+        dragline::rig::REFERENCE_RIG_YAML,
+        "the hoist rope's EA is where it was"
+    );
+    std::fs::write(&stiff, rig).expect("write");
+    let cases: [(&Path, &[&str]); 4] = [
         (&deep, &["line 1 nests", "at most 64"]),
         (&big, &["larger than 1 MiB"]),
         (Path::new("/dev/zero"), &["larger than 1 MiB"]),
+        (
+            &stiff,
+            &[
+                "hoist_rope needs an RK4 step of",
+                "below the smallest allowed (1e-6 s)",
+            ],
+        ),
     ];
     for (path, says) in cases {
         let p = path.to_str().expect("UTF-8 path");

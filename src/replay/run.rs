@@ -130,6 +130,7 @@ pub fn run(
             (Some(_), _) => ("unreachable", false),
             (None, Outcome::Rest) => ("rest", eq.report.converged),
             (None, Outcome::Timeout) => ("timeout", false),
+            (None, Outcome::OverBudget) => ("over_budget", false),
             (None, Outcome::Diverged) => ("diverged", false),
             (None, Outcome::InProgress) => ("in_progress", false),
         };

@@ -10,6 +10,7 @@ use crate::model::initial::slack_state;
 use crate::model::{
     step_bound, Drive, Limiter, Motion, Pose, Scratch, StepBound, StepScratch, System, TimeStep,
 };
+use crate::ranges::{OutOfRange, MAX_STEPS, MIN_TIME_STEP_S};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
 use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
 use serde::Serialize;
@@ -24,6 +25,8 @@ pub enum Outcome {
     Timeout,
     /// The state became non-finite; it was rolled back to the last good state.
     Diverged,
+    /// Not at rest within the step budget ([`MAX_STEPS`], or [`Simulator::set_step_budget`]).
+    OverBudget,
     /// Still settling (a report of a settle in progress).
     InProgress,
 }
@@ -117,6 +120,17 @@ pub enum SimError {
     Command(#[from] CommandError),
     #[error("no artificial-load preset named `{0}` in the rig (known: {1})")]
     UnknownPreset(String, String),
+    /// A settle option out of its range.
+    #[error("settle.{0} = {1}")]
+    Settle(&'static str, OutOfRange),
+    /// The rig's stiffest element needs a smaller RK4 step than [`MIN_TIME_STEP_S`].
+    #[error(
+        "{limited_by} needs an RK4 step of {dt_s:.3e} s, below the smallest allowed ({} s): \
+         its stiffness is too high or its mass too low for a rig (check its EA, length and \
+         particle count, or the settle.time_step_safety)",
+        crate::ranges::show(MIN_TIME_STEP_S)
+    )]
+    TimeStep { dt_s: f64, limited_by: String },
 }
 
 /// Cold start: how many times the reeled ropes are paid out to find a slack start, and by
@@ -157,6 +171,8 @@ pub struct Simulator {
     diverged: bool,
     static_iterations: Option<usize>,
     certificate: Option<Certificate>,
+    /// Most RK4 steps a settle may take ([`MAX_STEPS`] unless set).
+    step_budget: u64,
 }
 
 fn knot(t_s: f64, c: &Command) -> Knot {
@@ -201,6 +217,7 @@ impl Simulator {
         settle: SettleSpec,
     ) -> Result<Simulator, SimError> {
         initial.validate(&rig.limits)?;
+        settle.check().map_err(|(k, e)| SimError::Settle(k, e))?;
         let mut sys = System::new(&rig, Some(&preset));
         if let Some(p) = &initial.payload {
             sys.set_payload(p, &rig);
@@ -227,6 +244,7 @@ impl Simulator {
             diverged: false,
             static_iterations: None,
             certificate: None,
+            step_budget: MAX_STEPS,
             schedule,
             preset,
             sys,
@@ -259,6 +277,12 @@ impl Simulator {
             );
         }
         sim.begin(initial);
+        if sim.step.dt_s.is_nan() || sim.step.dt_s < MIN_TIME_STEP_S {
+            return Err(SimError::TimeStep {
+                dt_s: sim.step.dt_s,
+                limited_by: sim.step.time_step(&sim.sys).limited_by,
+            });
+        }
         Ok(sim)
     }
 
@@ -421,10 +445,24 @@ impl Simulator {
     }
 
     /// Whether this settle has ended: at rest with no move left, timed out, or diverged.
+    /// At rest, and at the commanded lengths and azimuth: the move is over. Only this is
+    /// reported as rest, so that a rest found while the ropes still reel (a reel too slow to
+    /// move them, say) is never published as the answer to the command.
+    fn at_commanded_rest(&self) -> bool {
+        self.ctl.at_rest() && self.t_s >= self.schedule.end_s()
+    }
+
     pub fn done(&self) -> bool {
         self.diverged
-            || (self.ctl.at_rest() && self.t_s >= self.schedule.end_s())
+            || self.at_commanded_rest()
             || self.elapsed() > self.settle.max_time_s
+            || self.steps >= self.step_budget
+    }
+
+    /// Stop each settle after `steps` RK4 steps, reported [`Outcome::OverBudget`] (default
+    /// [`MAX_STEPS`]; a larger value is taken as that).
+    pub fn set_step_budget(&mut self, steps: u64) {
+        self.step_budget = steps.min(MAX_STEPS);
     }
 
     /// Simulated time since the last command (s).
@@ -560,10 +598,12 @@ impl Simulator {
     pub fn report(&self) -> SettleReport {
         let outcome = if self.diverged {
             Outcome::Diverged
-        } else if self.ctl.at_rest() {
+        } else if self.at_commanded_rest() {
             Outcome::Rest
         } else if self.elapsed() > self.settle.max_time_s {
             Outcome::Timeout
+        } else if self.steps >= self.step_budget {
+            Outcome::OverBudget
         } else {
             Outcome::InProgress
         };
