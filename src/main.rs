@@ -47,6 +47,25 @@ enum Cmd {
     CallSettle(cli::client::CallSettleArgs),
 }
 
+/// A tool's output piped into one that stops reading (`dragline chart | head`) ends the tool
+/// quietly with 141, as SIGPIPE ends `cat`, instead of `println!`'s panic (exit 101 and a
+/// backtrace hint). Not for the node, which keeps running whatever happens to its output.
+fn quiet_on_closed_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.starts_with("failed printing to stdout") && text.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info)
+    }));
+}
+
 fn main() -> ExitCode {
     // `--ros-args ... [--]` blocks (a launch file always appends one) never reach clap.
     let (argv, ros) = match dragline::node::rcl::RosArgs::from_argv(std::env::args()) {
@@ -57,6 +76,9 @@ fn main() -> ExitCode {
         }
     };
     let args = Cli::parse_from(argv);
+    if !matches!(args.command, None | Some(Cmd::Node(_))) {
+        quiet_on_closed_pipe();
+    }
     match args.command {
         Some(Cmd::Settle(a)) => cli::exit(cli::settle::run(&a)),
         Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),

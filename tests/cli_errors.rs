@@ -173,6 +173,23 @@ fn a_huge_a_deep_or_an_endless_rig_file_is_refused_at_once() {
     }
 }
 
+#[test]
+fn output_into_a_closed_pipe_ends_quietly_not_with_a_panic() {
+    use std::process::Stdio;
+    let mut child = Command::new(BIN)
+        .args(["settle", "--method", "static"])
+        .args(GOOD)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run dragline");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(141), "{stderr}");
+}
+
 /// Arguments after `settle`, the flag the error must name, and what else it must say.
 #[rustfmt::skip]
 const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
