@@ -1,7 +1,8 @@
 //! A burst of 1,000 commands in one second against the real node: commands coalesce (latest
 //! wins), so the node ends at the last command's equilibrium within about its normal settle
 //! time, publishes one answer for the burst rather than a queue of them, its memory (VmRSS)
-//! stays flat from one burst to the next, and nothing crashes.
+//! stays flat from one burst to the next, `~/transient` and `/tf` keep to their rates (20 Hz
+//! by default) however fast commands come, and nothing crashes.
 //!
 //! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
 #![cfg(all(feature = "cli", feature = "node"))]
@@ -12,7 +13,8 @@ use std::time::{Duration, Instant};
 
 use common::node::*;
 use common::paper::ft;
-use dragline::node::msgs::{Command as CommandMsg, EquilibriumState};
+use dragline::node::interface::STREAM_QOS;
+use dragline::node::msgs::{Command as CommandMsg, EquilibriumState, TFMessage};
 
 const T: Duration = Duration::from_secs(60);
 
@@ -63,6 +65,9 @@ async fn a_burst_of_1000_commands_ends_at_the_last_one() {
         .await
         .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
     let command = peer.publisher::<CommandMsg>("/dragline/command");
+    let transient = peer
+        .subscription::<EquilibriumState>("/dragline/dragline_equilibrium/transient", STREAM_QOS);
+    let tf = peer.subscription::<TFMessage>("/tf", STREAM_QOS);
 
     // The normal settle time of one command of this size (a 0.5 ft drag step).
     let single = ft(14.6);
@@ -81,7 +86,24 @@ async fn a_burst_of_1000_commands_ends_at_the_last_one() {
 
     let mut rss = vec![rss0];
     for (round, last) in [(1, 4.35), (2, 4.42)] {
+        drain(&transient);
+        drain(&tf);
+        let began = Instant::now();
         let sent = burst(&peer, &command, last).await;
+        // During the burst (1,000 commands in about a second) at most the rates' worth, with
+        // one period of slack at each end: 20 Hz `transient_rate`; `/tf` at that rate while
+        // settling, besides the `tf_rate` (10 Hz) re-sends and the equilibria.
+        let window = began.elapsed().as_secs_f64();
+        let (n_transient, n_tf) = (drain(&transient).len(), drain(&tf).len());
+        eprintln!("burst {round}: {n_transient} transients, {n_tf} /tf in {window:.2} s");
+        assert!(
+            (n_transient as f64) <= 20.0 * window + 2.0,
+            "burst {round}: {n_transient} transients in {window:.2} s at a 20 Hz rate"
+        );
+        assert!(
+            (n_tf as f64) <= 30.0 * window + 4.0,
+            "burst {round}: {n_tf} /tf in {window:.2} s at 20 Hz + 10 Hz"
+        );
         let answers: Vec<EquilibriumState> = {
             let mut v = Vec::new();
             let end = Instant::now() + 3 * normal + Duration::from_secs(10);

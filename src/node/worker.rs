@@ -252,6 +252,7 @@ impl Worker {
             events,
             last_good: None,
             active: None,
+            next_transient: Instant::now(),
         };
         let thread = std::thread::Builder::new()
             .name("dragline-settle".into())
@@ -296,7 +297,6 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 struct Active {
     target: Target,
     started: Instant,
-    next_transient: Instant,
 }
 
 struct Loop {
@@ -309,6 +309,9 @@ struct Loop {
     /// The engine at the last converged, reachable equilibrium.
     last_good: Option<Box<dyn SettleEngine>>,
     active: Option<Active>,
+    /// When the next `~/transient` may go out. Kept across commands, so that a command storm
+    /// does not publish one transient per command (500-800 Hz were seen at a 20 Hz rate).
+    next_transient: Instant,
 }
 
 impl Loop {
@@ -326,7 +329,6 @@ impl Loop {
         self.active = Some(Active {
             target: initial,
             started: now,
-            next_transient: now,
         });
         loop {
             let Some((target, snapshots)) = self.take_inbox() else {
@@ -474,7 +476,6 @@ impl Loop {
         self.active = Some(Active {
             target,
             started: now,
-            next_transient: now,
         });
     }
 
@@ -491,13 +492,13 @@ impl Loop {
             return;
         };
         let now = Instant::now();
-        let Some(a) = self.active.as_mut() else {
+        let Some(a) = self.active.as_ref() else {
             return;
         };
-        if now < a.next_transient {
+        if now < self.next_transient {
             return;
         }
-        a.next_transient = now + period;
+        self.next_transient = now + period;
         let target = a.target.clone();
         let transient = self.engine.transient();
         let pose = Box::new(self.engine.pose());
