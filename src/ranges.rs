@@ -7,7 +7,8 @@
 
 use crate::rig::SettleSpec;
 
-/// A closed range `[lo, hi]` a number must lie in, with its unit and why.
+/// A closed range `[lo, hi]` a number must lie in (or 0, where 0 switches something off),
+/// with its unit and why.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
     /// Lower bound (inclusive), in `unit`.
@@ -18,11 +19,13 @@ pub struct Range {
     pub unit: &'static str,
     /// Why the bounds are where they are, for the error message.
     pub reason: &'static str,
+    /// Whether 0 is allowed too, below `lo` (a rate of 0: off).
+    pub zero_off: bool,
 }
 
 /// A value outside its [`Range`] (or not a number).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{} {} is outside [{}, {}] {}: {}", show(*.value), .range.unit, show(.range.lo), show(.range.hi), .range.unit, .range.reason)]
+#[error("{} {} is outside {} {}: {}", show(*.value), .range.unit, .range.bounds(), .range.unit, .range.reason)]
 pub struct OutOfRange {
     pub value: f64,
     pub range: Range,
@@ -31,7 +34,17 @@ pub struct OutOfRange {
 impl Range {
     /// Whether `v` is a number in the range.
     pub fn contains(&self, v: f64) -> bool {
-        (self.lo..=self.hi).contains(&v)
+        (self.zero_off && v == 0.0) || (self.lo..=self.hi).contains(&v)
+    }
+
+    /// The range as text: `[0.001, 10]`, or `0 or [0.01, 1000]`.
+    pub fn bounds(&self) -> String {
+        let r = format!("[{}, {}]", show(self.lo), show(self.hi));
+        if self.zero_off {
+            format!("0 or {r}")
+        } else {
+            r
+        }
     }
 
     /// `v` if it is in the range.
@@ -65,6 +78,7 @@ pub const REEL_SPEED: Range = Range {
     unit: "m/s",
     reason: "below 1 mm/s a metre of rope takes over a quarter of an hour to reel; \
              no dragline drum reels faster than 10 m/s",
+    zero_off: false,
 };
 
 /// `settle.swing_speed` (rad/s): how fast an azimuth command swings the boom.
@@ -74,6 +88,7 @@ pub const SWING_SPEED: Range = Range {
     unit: "rad/s",
     reason: "below 1 mrad/s a quarter turn takes 26 minutes; \
              draglines swing at about 0.1 to 0.3 rad/s",
+    zero_off: false,
 };
 
 /// `settle.rest_speed` (m/s): every particle and body slower than this at rest.
@@ -82,6 +97,7 @@ pub const REST_SPEED: Range = Range {
     hi: 1e-2,
     unit: "m/s",
     reason: "above 1 cm/s the rigging visibly moves; below 1 nm/s is round-off",
+    zero_off: false,
 };
 
 /// `settle.rest_angular_rate` (rad/s): every body turning slower than this at rest.
@@ -90,6 +106,7 @@ pub const REST_ANGULAR_RATE: Range = Range {
     hi: 1e-2,
     unit: "rad/s",
     reason: "above 10 mrad/s a body visibly turns; below 1 nrad/s is round-off",
+    zero_off: false,
 };
 
 /// `settle.rest_force_residual` (fraction of the rig weight): the largest net force on any
@@ -100,6 +117,7 @@ pub const REST_FORCE_RESIDUAL: Range = Range {
     unit: "(of the rig weight)",
     reason: "above 1e-3 of the weight an answer is not an equilibrium; \
              below 1e-9 the state's round-off (about 1e-10) cannot show rest",
+    zero_off: false,
 };
 
 /// `settle.rest_hold` (s): how long the rest conditions must hold.
@@ -109,6 +127,7 @@ pub const REST_HOLD: Range = Range {
     unit: "s",
     reason: "under 1 ms is a few RK4 steps, too short to show rest; \
              the slowest pendulum mode of a rig swings in a few seconds",
+    zero_off: false,
 };
 
 /// `settle.max_time` (s): simulated time after which a settle is not converged.
@@ -118,6 +137,7 @@ pub const MAX_TIME: Range = Range {
     unit: "s",
     reason: "a damped settle rests within a minute of simulated time; \
              an hour is already far beyond any rig's",
+    zero_off: false,
 };
 
 /// `settle.time_step_safety` (fraction of the stability limit): the RK4 step.
@@ -127,14 +147,17 @@ pub const TIME_STEP_SAFETY: Range = Range {
     unit: "(of the stability limit)",
     reason: "above 1 the RK4 step exceeds its stability limit; \
              below 0.01 a settle takes 100 times the steps it needs",
+    zero_off: false,
 };
 
 /// `transient_rate` and `tf_rate` (Hz): publication rates, 0 switching one off.
 pub const RATE: Range = Range {
-    lo: 0.0,
+    lo: 0.01,
     hi: 1000.0,
     unit: "Hz",
-    reason: "0 switches it off; above 1 kHz no viewer keeps up",
+    reason: "0 switches it off; below 0.01 Hz a message comes less than once a minute \
+             (5e-324 Hz made the period overflow); above 1 kHz no viewer keeps up",
+    zero_off: true,
 };
 
 /// Smallest RK4 step a rig may force (s): a rig whose stiffest element needs a smaller step
@@ -159,13 +182,7 @@ pub const ALL: [(&str, Range); 9] = [
 pub fn markdown_table() -> String {
     let mut t = String::from("| value | range | unit | why |\n|---|---|---|---|\n");
     for (key, r) in ALL {
-        t += &format!(
-            "| `{key}` | [{}, {}] | {} | {} |\n",
-            show(r.lo),
-            show(r.hi),
-            r.unit,
-            r.reason
-        );
+        t += &format!("| `{key}` | {} | {} | {} |\n", r.bounds(), r.unit, r.reason);
     }
     t
 }
@@ -236,6 +253,17 @@ mod tests {
             .to_string()
             .starts_with("1e308 m/s"));
         assert_eq!(REEL_SPEED.check(0.1524), Ok(0.1524));
+    }
+
+    #[test]
+    fn a_rate_is_zero_or_in_its_range() {
+        assert!(RATE.contains(0.0) && RATE.contains(20.0) && RATE.contains(0.01));
+        assert!(!RATE.contains(5e-324) && !RATE.contains(-0.0 - 1.0) && !RATE.contains(2000.0));
+        let e = RATE.check(5e-324).expect_err("below the range").to_string();
+        assert!(
+            e.starts_with("5e-324 Hz is outside 0 or [0.01, 1000] Hz"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -7,6 +7,8 @@
 //!   settling `~/transient` streams non-converged states;
 //! - the parameters are listed, read and set through the standard `rcl_interfaces` services,
 //!   bad values are refused with a reason, and a preset change takes effect on the next command;
+//! - extreme values of every double parameter (5e-324, 1e308, ±inf, NaN, -1, 0) and a
+//!   100,000-byte frame prefix are refused, and after each a normal command is answered right;
 //! - `--ros-args -r __ns:= -r __node:= -r from:=to --params-file` rename and configure the node.
 //!
 //! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
@@ -43,6 +45,24 @@ async fn within<F: std::future::Future>(what: &str, f: F) -> F::Output {
     tokio::time::timeout(T, f)
         .await
         .unwrap_or_else(|_| panic!("{what}: no answer within {T:?}"))
+}
+
+/// A `set_parameters` client of the node at `base` (its fully qualified name).
+fn set_parameters_client(
+    peer: &mut Peer,
+    base: &str,
+) -> ros2_client::Client<SetParametersRequest, SetParametersResponse> {
+    let qos = dragline::node::interface::SERVICE_QOS.ros2_client();
+    let name = ros2_client::Name::parse(&format!("{base}/set_parameters")).expect("name");
+    peer.node
+        .create_client::<SetParametersRequest, SetParametersResponse>(
+            ServiceMapping::Enhanced,
+            &name,
+            &ServiceTypeName::new("rcl_interfaces", "SetParameters"),
+            qos.clone(),
+            qos,
+        )
+        .expect("set client")
 }
 
 async fn initial_state(peer: &mut Peer, ns: &str) -> EquilibriumState {
@@ -227,16 +247,7 @@ async fn parameters_are_listed_and_set_through_the_standard_services() {
             qos.clone(),
         )
         .expect("get client");
-    let set = peer
-        .node
-        .create_client::<SetParametersRequest, SetParametersResponse>(
-            ServiceMapping::Enhanced,
-            &svc("set_parameters"),
-            &ServiceTypeName::new("rcl_interfaces", "SetParameters"),
-            qos.clone(),
-            qos,
-        )
-        .expect("set client");
+    let set = set_parameters_client(&mut peer, base);
     service_ready(&list, &peer, T).await;
     service_ready(&set, &peer, T).await;
     service_ready(&get, &peer, T).await;
@@ -515,4 +526,92 @@ async fn discovery_range_comes_from_the_environment() {
     let state = peer.latched::<EquilibriumState>("/dragline/state");
     let s = wait_for(&state, Duration::from_secs(4), |_| true).await;
     assert!(s.is_none(), "OFF: the node was discovered");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn extreme_parameter_values_never_wedge_the_node() {
+    if !preflight("node_ros2_client", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 84;
+    let node = NodeProcess::start(domain, &["--ros-args", "-p", "engine:=static"]);
+    let mut peer = Peer::new(domain, "param_sweeper");
+    let base = "/dragline/dragline_equilibrium";
+    let set = set_parameters_client(&mut peer, base);
+    service_ready(&set, &peer, T).await;
+    initial_state(&mut peer, "/dragline").await;
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let drag = peer.publisher::<Float64>("/dragline/drag_length_cmd");
+    let set_one = |name: &str, v: ParameterValue| {
+        let req = SetParametersRequest {
+            parameter: vec![raw::Parameter {
+                name: name.into(),
+                value: v.into(),
+            }],
+        };
+        let set = &set;
+        async move {
+            within("set_parameters", set.async_call_service(req))
+                .await
+                .expect("set_parameters call")
+                .results[0]
+                .clone()
+        }
+    };
+    // Two drag lengths to alternate between, each answered converged at its own length.
+    let lengths = [ft(14.6), ft(14.1)];
+    let (mut tried, mut refused, mut answered) = (0, 0, 0);
+    let doubles = PARAMETERS
+        .iter()
+        .filter(|p| !p.read_only && p.kind == dragline::node::params::ParamKind::Double);
+    let extremes = [
+        5e-324,
+        1e308,
+        -1.0,
+        0.0,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for (i, p) in doubles.enumerate() {
+        for v in extremes {
+            tried += 1;
+            let r = set_one(p.name, ParameterValue::Double(v)).await;
+            let rate_off = v == 0.0 && ["transient_rate", "tf_rate"].contains(&p.name);
+            assert_eq!(r.successful, rate_off, "{} = {v}: {r:?}", p.name);
+            if !r.successful {
+                refused += 1;
+                assert!(r.reason.contains(p.name) && r.reason.len() < 400, "{r:?}");
+            }
+        }
+        // Rates back on for the next parameter's command.
+        for rate in ["transient_rate", "tf_rate"] {
+            assert!(set_one(rate, ParameterValue::Double(10.0)).await.successful);
+        }
+        let d = lengths[i % 2];
+        publish(&drag, Float64 { data: d }).await;
+        let s = wait_for(&state, T, |s| near(s.command.drag_length, d))
+            .await
+            .unwrap_or_else(|| panic!("after {}: no answer:\n{}", p.name, node.stderr_text()));
+        assert!(s.report.converged, "after {}: {}", p.name, s.report.message);
+        answered += 1;
+    }
+    tried += 1;
+    let r = set_one("frame_prefix", ParameterValue::String("x".repeat(100_000))).await;
+    assert!(
+        !r.successful && r.reason.contains("at most 256"),
+        "{}",
+        r.reason
+    );
+    refused += 1;
+    eprintln!(
+        "parameter sweep: {tried} values tried, {refused} refused, {answered} commands answered"
+    );
+    assert!(answered >= 9, "{answered} double parameters swept");
+    assert!(
+        !node.stderr_text().contains("panicked"),
+        "{}",
+        node.stderr_text()
+    );
 }

@@ -29,7 +29,7 @@ use crate::node::names::NameResolver;
 use crate::node::publish;
 use crate::node::recording::NodeRecording;
 use crate::node::rosout::{logger_name, Rosout};
-use crate::node::settings::{read, SharedSettings};
+use crate::node::settings::{period, read, SharedSettings};
 use crate::node::tap::{TapPoint, TappedPublisher};
 use crate::node::worker::{Target, WorkerEvent};
 use crate::settle::{CommandUpdate, Rejection};
@@ -155,9 +155,8 @@ impl Outputs {
             Some(t) if self.diag_dirty => t + DIAGNOSTICS_MIN_GAP,
             Some(t) => t + DIAGNOSTICS_PERIOD,
         };
-        let hz = read(&self.settings).tf_rate_hz;
-        match (&self.last_tf, hz > 0.0) {
-            (Some(_), true) => diag.min(self.last_tf_sent + Duration::from_secs_f64(1.0 / hz)),
+        match (&self.last_tf, period(read(&self.settings).tf_rate_hz)) {
+            (Some(_), Some(p)) => diag.min(self.last_tf_sent + p),
             _ => diag,
         }
     }
@@ -167,8 +166,8 @@ impl Outputs {
     pub async fn on_timer(&mut self) {
         self.watch_recorder().await;
         let now = Instant::now();
-        let hz = read(&self.settings).tf_rate_hz;
-        if hz > 0.0 && now >= self.last_tf_sent + Duration::from_secs_f64(1.0 / hz) {
+        let due = period(read(&self.settings).tf_rate_hz).map(|p| self.last_tf_sent + p);
+        if due.is_some_and(|due| now >= due) {
             if let Some(mut tf) = self.last_tf.clone() {
                 let stamp = Time::now();
                 for t in &mut tf.transforms {

@@ -80,14 +80,7 @@ impl DoubleRule {
 impl std::fmt::Display for DoubleRule {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            DoubleRule::In(r) => write!(
-                f,
-                "must be in [{}, {}] {}: {}",
-                show(r.lo),
-                show(r.hi),
-                r.unit,
-                r.reason
-            ),
+            DoubleRule::In(r) => write!(f, "must be in {} {}: {}", r.bounds(), r.unit, r.reason),
             DoubleRule::Finite => f.write_str("must be finite"),
             DoubleRule::Limit => f.write_str("must be finite and >= 0 (0: no limit)"),
         }
@@ -825,8 +818,9 @@ mod tests {
         );
         assert_eq!(
             refused("tf_rate", ParameterValue::Double(2000.0)),
-            "parameter 'tf_rate' = 2000 Hz: must be in [0, 1000] Hz: 0 switches it off; above 1 \
-             kHz no viewer keeps up"
+            "parameter 'tf_rate' = 2000 Hz: must be in 0 or [0.01, 1000] Hz: 0 switches it off; \
+             below 0.01 Hz a message comes less than once a minute (5e-324 Hz made the period \
+             overflow); above 1 kHz no viewer keeps up"
         );
         assert_eq!(
             refused("settle.rest_hold", ParameterValue::Double(-1.0)),
@@ -893,6 +887,17 @@ mod tests {
                     "{e}"
                 );
             }
+        }
+        for name in ["transient_rate", "tf_rate"] {
+            for v in [5e-324, 1e308, -1.0, 2000.0, f64::NAN, f64::INFINITY] {
+                let e = s
+                    .apply(name, &ParameterValue::Double(v), ParamPhase::Runtime)
+                    .expect_err(name)
+                    .to_string();
+                assert!(e.contains("must be in 0 or [0.01, 1000] Hz"), "{e}");
+            }
+            s.apply(name, &ParameterValue::Double(0.0), ParamPhase::Runtime)
+                .expect("0: off");
         }
         assert_eq!(s.settle, before);
         let long = "x".repeat(100_000);

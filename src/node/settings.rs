@@ -112,3 +112,13 @@ pub fn read(settings: &SharedSettings) -> Settings {
         Err(poisoned) => poisoned.into_inner().clone(),
     }
 }
+
+/// The period of a publication rate (Hz): `None` when it is off (0) or too slow to represent,
+/// so that no rate a parameter holds can make a timer panic.
+pub fn period(hz: f64) -> Option<std::time::Duration> {
+    if hz > 0.0 {
+        std::time::Duration::try_from_secs_f64(1.0 / hz).ok()
+    } else {
+        None
+    }
+}

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, oneshot};
 
 use crate::model::Pose;
-use crate::node::settings::{read, SharedSettings};
+use crate::node::settings::{period, read, SharedSettings};
 use crate::rig::RigSpec;
 use crate::settle::{
     find_preset, merged_spec, Command, EngineFactory, Equilibrium, Outcome, SettleEngine,
@@ -484,7 +484,7 @@ impl Loop {
             Ok(g) => g.transient_rate_hz,
             Err(p) => p.into_inner().transient_rate_hz,
         };
-        (hz > 0.0).then(|| Duration::from_secs_f64(1.0 / hz))
+        period(hz)
     }
 
     fn maybe_transient(&mut self) {
