@@ -5,6 +5,10 @@
 //! new `state`, the next single-length command composes with the last good lengths) and keeps
 //! running.
 //!
+//! A sample that does not decode as its topic's type (a peer publishing another layout under
+//! `std_msgs/msg/Float64`) is counted on `/diagnostics` (`<node>: inputs`) and logged once on
+//! `/rosout`, and the node goes on answering.
+//!
 //! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
 #![cfg(all(feature = "cli", feature = "node"))]
 
@@ -169,4 +173,86 @@ async fn bad_commands_are_rejected_and_the_last_good_state_kept() {
         "{}",
         node.stderr_text()
     );
+}
+
+/// One byte where `std_msgs/msg/Float64` has eight: a real DDS sample the node cannot decode.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct OneByte {
+    b: u8,
+}
+impl ros2_client::Message for OneByte {}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn malformed_samples_are_counted_on_diagnostics_and_logged_once() {
+    if !preflight("node_bad_commands", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 85;
+    let node = NodeProcess::start(domain, &["--ros-args", "-p", "engine:=static"]);
+    let mut peer = Peer::new(domain, "garbler");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    wait_for(&state, T, |s| s.report.converged)
+        .await
+        .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
+    let rosout = peer.rosout();
+    let diagnostics = peer.latched::<DiagnosticArray>("/diagnostics");
+    let qos = dragline::node::interface::COMMAND_QOS.ros2_client();
+    let topic = peer
+        .node
+        .create_topic(
+            &ros2_client::Name::parse("/dragline/drag_length_cmd").expect("name"),
+            ros2_client::MessageTypeName::new("std_msgs", "Float64"),
+            &qos,
+        )
+        .expect("topic");
+    let garbage = peer
+        .node
+        .create_publisher::<OneByte>(&topic, Some(qos))
+        .expect("publisher");
+    peer.publish_matched(&garbage, OneByte { b: 7 }, T).await;
+    for b in 0..4 {
+        publish(&garbage, OneByte { b }).await;
+    }
+    let counted = |d: &DiagnosticArray| {
+        d.status
+            .iter()
+            .find(|s| s.name.ends_with(": inputs"))
+            .and_then(|s| {
+                s.values
+                    .iter()
+                    .find(|kv| kv.key == "malformed_samples")
+                    .and_then(|kv| kv.value.parse::<u64>().ok())
+            })
+    };
+    let d = wait_for(&diagnostics, T, |d| counted(d).is_some_and(|n| n >= 5))
+        .await
+        .unwrap_or_else(|| panic!("no inputs diagnostics:\n{}", node.stderr_text()));
+    let inputs = d
+        .status
+        .iter()
+        .find(|s| s.name.ends_with(": inputs"))
+        .expect("entry");
+    assert_eq!(inputs.level, 1, "WARN: {inputs:?}");
+    assert!(
+        inputs
+            .values
+            .iter()
+            .any(|kv| kv.key == "topic" && kv.value == "/dragline/drag_length_cmd"),
+        "{inputs:?}"
+    );
+    // The node still answers a good command, and logged the bad samples once.
+    let drag = peer.publisher::<Float64>("/dragline/drag_length_cmd");
+    let d = 4.3;
+    peer.publish_matched(&drag, Float64 { data: d }, T).await;
+    let s = wait_for(&state, T, |s| near(s.command.drag_length, d))
+        .await
+        .unwrap_or_else(|| panic!("no answer after the garbage:\n{}", node.stderr_text()));
+    assert!(s.report.converged, "{}", s.report.message);
+    let lines: Vec<Log> = drain(&rosout)
+        .into_iter()
+        .filter(|l| l.msg.contains("not a valid std_msgs/msg/Float64"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(!node.stderr_text().contains("panicked"));
 }

@@ -20,6 +20,16 @@ pub enum InputEvent {
         /// Why not.
         rejection: Rejection,
     },
+    /// A sample on a command topic that does not decode as the topic's type (too short, a
+    /// peer publishing another layout under the same type name).
+    Malformed {
+        /// Topic it came on.
+        source: Arc<str>,
+        /// The topic's type (`std_msgs/msg/Float64`).
+        type_name: &'static str,
+        /// The decoder's error.
+        reason: String,
+    },
     /// A log line (from the service, say).
     Log {
         /// [`crate::node::msgs::Log::INFO`], [`crate::node::msgs::Log::WARN`], ...

@@ -103,7 +103,13 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
             let (msg, info) = match r {
                 Ok(x) => x,
                 Err(e) => {
-                    tracing::warn!("{}: cannot read a message: {e}", self.source);
+                    let _ = events
+                        .send(InputEvent::Malformed {
+                            source: Arc::clone(&self.source),
+                            type_name: M::TYPE_NAME,
+                            reason: e.to_string(),
+                        })
+                        .await;
                     continue;
                 }
             };

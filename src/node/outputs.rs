@@ -57,6 +57,8 @@ pub struct Outputs {
     rosout: Rosout,
     diag_settle: DiagnosticStatus,
     diag_command: DiagnosticStatus,
+    /// Malformed samples per command topic: how many, and the last decoder error.
+    malformed: BTreeMap<String, (u64, String)>,
     recording: NodeRecording,
     diag_sent: Option<Instant>,
     diag_dirty: bool,
@@ -130,6 +132,7 @@ impl Outputs {
                 &hw,
                 vec![],
             ),
+            malformed: BTreeMap::new(),
             recording,
             node_name,
             resolver: resolver.clone(),
@@ -226,11 +229,14 @@ impl Outputs {
                 stamp: Time::now(),
                 frame_id: String::new(),
             },
-            status: vec![
+            status: [
                 self.diag_settle.clone(),
                 self.diag_command.clone(),
                 recorder,
-            ],
+            ]
+            .into_iter()
+            .chain(self.inputs_status())
+            .collect(),
         };
         self.diagnostics.publish(msg).await;
         self.diag_sent = Some(Instant::now());
@@ -471,8 +477,55 @@ impl Outputs {
                 self.rejected(&source, Some(update), stamp_ns, &rejection)
                     .await
             }
+            InputEvent::Malformed {
+                source,
+                type_name,
+                reason,
+            } => self.malformed(&source, type_name, reason).await,
             InputEvent::Log { level, msg } => self.rosout.log(level, &msg).await,
         }
+    }
+
+    /// A sample that did not decode: counted per topic for the `<node>: inputs` diagnostics
+    /// entry (sent at the diagnostics pace, not per sample), and logged on `/rosout` the first
+    /// time a topic sends one.
+    async fn malformed(&mut self, source: &str, type_name: &str, reason: String) {
+        let first = !self.malformed.contains_key(source);
+        let entry = self
+            .malformed
+            .entry(source.to_owned())
+            .or_insert((0, String::new()));
+        entry.0 += 1;
+        entry.1.clone_from(&reason);
+        self.diag_dirty = true;
+        if first {
+            let msg = format!(
+                "{source}: a sample that is not a valid {type_name}; ignored (later ones are \
+                 counted on /diagnostics): {reason}"
+            );
+            self.rosout.log(Log::WARN, &msg).await;
+        }
+    }
+
+    /// The `<node>: inputs` diagnostics entry, once any sample was malformed.
+    fn inputs_status(&self) -> Option<DiagnosticStatus> {
+        if self.malformed.is_empty() {
+            return None;
+        }
+        let total: u64 = self.malformed.values().map(|(n, _)| n).sum();
+        let mut values: Vec<(&str, String)> = Vec::new();
+        for (topic, (n, last)) in &self.malformed {
+            values.push(("topic", topic.clone()));
+            values.push(("malformed_samples", n.to_string()));
+            values.push(("last_error", last.clone()));
+        }
+        Some(publish::diagnostic(
+            DiagnosticStatus::WARN,
+            &format!("{}: inputs", self.node_name),
+            format!("{total} malformed command samples ignored"),
+            &read(&self.settings).rig.name,
+            values,
+        ))
     }
 
     /// A refused command: the `<node>: command` entry turns WARN with the topic it came on,
