@@ -131,3 +131,39 @@ fn run_node_sh_starts_the_node_and_forwards_sigint() {
     assert!(status.success(), "{status}: {}", node.stderr_text());
     assert!(t.elapsed() < Duration::from_secs(1), "{:?}", t.elapsed());
 }
+
+/// Two nodes launched with the same fully qualified name on one domain each warn about the
+/// other (from `ros_discovery_info`), once; a third under another name warns about neither.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_second_node_with_the_same_name_is_warned_about() {
+    if !preflight("node_launch", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 86;
+    let args = ["--ros-args", "-p", "record:=false", "-p", "engine:=static"];
+    let first = NodeProcess::start(domain, &args);
+    let other = NodeProcess::start(domain, &[&args[..], &["-r", "__node:=spare"]].concat());
+    let second = NodeProcess::start(domain, &args);
+    let needle = "another node named /dragline/dragline_equilibrium runs on ROS domain 86";
+    let t = Duration::from_secs(30);
+    assert!(
+        first.wait_stderr(needle, t),
+        "first:\n{}",
+        first.stderr_text()
+    );
+    assert!(
+        second.wait_stderr(needle, t),
+        "second:\n{}",
+        second.stderr_text()
+    );
+    // Discovery repeats its announcements; the warning is not repeated.
+    tokio::time::sleep(Duration::from_secs(3)).await;
+    assert_eq!(first.count_stderr(needle), 1, "{}", first.stderr_text());
+    assert_eq!(
+        other.count_stderr("another node named"),
+        0,
+        "{}",
+        other.stderr_text()
+    );
+}

@@ -27,6 +27,7 @@ pub mod msgs;
 pub mod names;
 pub mod outputs;
 pub mod params;
+pub mod peers;
 pub mod publish;
 pub mod rcl;
 pub mod recording;

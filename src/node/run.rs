@@ -31,6 +31,7 @@ use crate::node::msgs::{settle_service_type_name, Log, SettleRequest, SettleResp
 use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::outputs::Outputs;
 use crate::node::params;
+use crate::node::peers;
 use crate::node::rcl::argv::{LogSeverity, RosArgs};
 use crate::node::recording::{NodeIdentity, NodeRecording};
 use crate::node::service::SettleService;
@@ -249,6 +250,14 @@ pub async fn run(
         Arc::clone(&stop),
     );
     tasks.push(tokio::spawn(service.serve()));
+    let own = context.participant_entities_info().gid();
+    tasks.extend(peers::watch_duplicates(
+        &node,
+        own,
+        fqn.clone(),
+        env.domain_id,
+        input_tx.clone(),
+    ));
 
     announce(
         &outputs,
