@@ -25,6 +25,10 @@ fn assert_certified(r: &SettleReport, what: &str) {
     );
     assert_eq!(r.method, Method::Static, "{what}");
     assert_eq!(r.steps, 0, "{what}: the certificate takes no step");
+    assert_eq!(
+        r.simulated_time_s, 0.0,
+        "{what}: no step, no simulated time"
+    );
     let c = r.certificate.as_ref().expect("a certificate");
     assert!(c.at_rest() && c.residual <= 1e-6, "{what}: {c:?}");
     assert!(

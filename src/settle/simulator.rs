@@ -560,6 +560,9 @@ impl Simulator {
         self.y.copy_from_slice(&sol.state);
         self.good.copy_from_slice(&sol.state);
         self.t_s = end;
+        // The state jumps to the end of the move: no simulated time passes for the report
+        // (a 0.5 ft step reported "1.0 s simulated, 0 steps" before).
+        self.command_t_s = end;
         self.schedule = Schedule::hold(knot(end, &target));
         match check {
             RestCheck::Certificate => self.ctl.accept(end),
