@@ -47,7 +47,7 @@ fn ranges(l: &Limits) -> [(&'static str, [f64; 2]); 4] {
     ]
 }
 
-/// `value`'s text in a message (f64 Display: `NaN`, `inf`, `-inf`, `10.5`).
+/// `value`'s text in a message (`NaN`, `inf`, `-inf`, `10.5`, `1e300`).
 fn refused(limits: &Limits, field: &str, value: f64) -> CommandError {
     let e = with(field, value)
         .validate(limits)
@@ -60,8 +60,9 @@ fn refused(limits: &Limits, field: &str, value: f64) -> CommandError {
         e.value
     );
     assert!(msg.contains(field), "names the field: {msg}");
+    // Shown as a person reads it (`1e300`, not 301 digits: `dragline::ranges::show`).
     assert!(
-        msg.contains(&format!("= {value}")),
+        msg.contains(&format!("= {}", dragline::ranges::show(value))),
         "names the value: {msg}"
     );
     assert!(!msg.contains('\n'), "one line: {msg:?}");

@@ -547,7 +547,7 @@ impl Outputs {
         match rejection {
             Rejection::Invalid(e) => {
                 values.push(("field", e.field.to_owned()));
-                values.push(("value", format!("{}", e.value)));
+                values.push(("value", crate::ranges::show(e.value)));
                 values.push((
                     "limit",
                     crate::settle::limit_text(e.field, &limits).unwrap_or_default(),

@@ -33,7 +33,7 @@ pub enum Problem {
 
 /// A command the rig cannot take, naming the value and the limit.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("{field} = {value}: {problem}")]
+#[error("{field} = {}: {problem}", crate::ranges::show(*.value))]
 pub struct CommandError {
     pub field: &'static str,
     pub value: f64,
