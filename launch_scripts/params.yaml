@@ -30,6 +30,7 @@
       rest_force_residual: 1.0e-6 # largest net force on any mass / rig weight
       rest_hold: 0.1              # s the above must hold with no artificial load
       max_time: 60.0              # s simulated before a settle is reported as not converged
+      max_wall: 120.0             # s of wall time before a settle is stopped, not converged
     # Fixed frame of poses, markers and /tf, and the prefix of the body frames.
     world_frame: world
     frame_prefix: ""

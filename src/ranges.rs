@@ -140,6 +140,16 @@ pub const MAX_TIME: Range = Range {
     zero_off: false,
 };
 
+/// `settle.max_wall` (s, a node parameter): wall time after which a settle is stopped.
+pub const MAX_WALL: Range = Range {
+    lo: 0.1,
+    hi: 3600.0,
+    unit: "s",
+    reason: "under 0.1 s even the static method may not finish on a loaded machine; \
+             an hour bounds the worst the step budget allows",
+    zero_off: false,
+};
+
 /// `settle.time_step_safety` (fraction of the stability limit): the RK4 step.
 pub const TIME_STEP_SAFETY: Range = Range {
     lo: 0.01,
@@ -166,12 +176,13 @@ pub const RATE: Range = Range {
 pub const MIN_TIME_STEP_S: f64 = 1e-6;
 
 /// Every range with the key it is known by (rig file `settle.<key>`, node parameter, flag).
-pub const ALL: [(&str, Range); 9] = [
+pub const ALL: [(&str, Range); 10] = [
     ("settle.rest_speed", REST_SPEED),
     ("settle.rest_angular_rate", REST_ANGULAR_RATE),
     ("settle.rest_force_residual", REST_FORCE_RESIDUAL),
     ("settle.rest_hold", REST_HOLD),
     ("settle.max_time", MAX_TIME),
+    ("settle.max_wall (node)", MAX_WALL),
     ("settle.reel_speed", REEL_SPEED),
     ("settle.swing_speed", SWING_SPEED),
     ("settle.time_step_safety", TIME_STEP_SAFETY),

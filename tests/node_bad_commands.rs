@@ -9,6 +9,8 @@
 //! `std_msgs/msg/Float64`) is counted on `/diagnostics` (`<node>: inputs`) and logged once on
 //! `/rosout`, and the node goes on answering.
 //!
+//! A settle that runs past `settle.max_wall` of wall time is stopped and reported not converged.
+//!
 //! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
 #![cfg(all(feature = "cli", feature = "node"))]
 
@@ -254,5 +256,35 @@ async fn malformed_samples_are_counted_on_diagnostics_and_logged_once() {
         .filter(|l| l.msg.contains("not a valid std_msgs/msg/Float64"))
         .collect();
     assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(!node.stderr_text().contains("panicked"));
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_settle_past_its_wall_budget_is_stopped_not_converged() {
+    if !preflight("node_bad_commands", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 87;
+    // The paper's dynamic settle from slack takes seconds of wall time; allow it 0.3 s.
+    let node = NodeProcess::start(domain, &["--ros-args", "-p", "settle.max_wall:=0.3"]);
+    let mut peer = Peer::new(domain, "impatient");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let s = wait_for(&state, T, |_| true)
+        .await
+        .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
+    assert!(!s.report.converged, "{}", s.report.message);
+    assert!(
+        s.report
+            .message
+            .contains("NOT CONVERGED: not at rest within the work budget"),
+        "{}",
+        s.report.message
+    );
+    assert!(
+        (0.3..3.0).contains(&s.report.wall_time),
+        "stopped after {} s",
+        s.report.wall_time
+    );
     assert!(!node.stderr_text().contains("panicked"));
 }

@@ -325,6 +325,14 @@ pub const PARAMETERS: &[ParamDoc] = &[
         "simulated time after which a settle is reported as not converged",
         |s| s.settle.max_time_s
     ),
+    double!(
+        "settle.max_wall",
+        "s",
+        false,
+        DoubleRule::In(&ranges::MAX_WALL),
+        "wall time after which a settle is stopped and reported as not converged",
+        |s| s.max_wall_s
+    ),
     string!(
         "world_frame",
         false,
@@ -585,6 +593,7 @@ impl Settings {
             settle: rig.settle,
             rig,
             preset: String::new(),
+            max_wall_s: 120.0,
             transient_rate_hz: 20.0,
             tf_rate_hz: 10.0,
             world_frame: "world".into(),

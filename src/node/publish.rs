@@ -66,8 +66,8 @@ pub fn report_text(r: &SettleReport) -> String {
             r.simulated_time_s, r.preset, m.max_speed_m_s, m.max_angular_rate_rad_s, m.force_residual
         ),
         Outcome::OverBudget => format!(
-            "NOT CONVERGED: not at rest after {} steps (the step budget), {:.3} s simulated, preset {}; final speed {:.2e} m/s, residual {:.2e} of weight",
-            r.steps, r.simulated_time_s, r.preset, m.max_speed_m_s, m.force_residual
+            "NOT CONVERGED: not at rest within the work budget ({} steps, {:.1} s wall), {:.3} s simulated, preset {}; final speed {:.2e} m/s, residual {:.2e} of weight",
+            r.steps, r.wall_time_s, r.simulated_time_s, r.preset, m.max_speed_m_s, m.force_residual
         ),
         Outcome::Diverged => format!(
             "NOT CONVERGED: the state diverged after {:.3} s simulated, preset {}; back to the last good state",

@@ -47,6 +47,8 @@ pub struct Settings {
     pub preset: String,
     /// `reel_speed`, `swing_speed`, `settle.*` (the rest of the rig's settle section as loaded).
     pub settle: SettleSpec,
+    /// `settle.max_wall`: wall time after which a settle is stopped, not converged (s).
+    pub max_wall_s: f64,
     /// `transient_rate`: `~/transient` (and `/tf` while settling) rate, Hz; 0 switches it off.
     pub transient_rate_hz: f64,
     /// `tf_rate`: rate at which the last equilibrium's `/tf` is re-sent, Hz; 0: only on change.

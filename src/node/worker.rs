@@ -346,6 +346,9 @@ impl Loop {
                 let work = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                     if self.engine.advance(CHUNK_STEPS) {
                         self.finish();
+                    } else if self.over_wall_budget() {
+                        // Reported as not converged (outcome over_budget), the state kept.
+                        self.finish();
                     } else {
                         self.maybe_transient();
                     }
@@ -512,12 +515,29 @@ impl Loop {
         });
     }
 
+    /// Whether the settle in progress has run longer than the `settle.max_wall` parameter: a
+    /// bound beside the engine's step budget that holds on any machine.
+    fn over_wall_budget(&self) -> bool {
+        let max = match self.shared.settings.read() {
+            Ok(g) => g.max_wall_s,
+            Err(p) => p.into_inner().max_wall_s,
+        };
+        self.active
+            .as_ref()
+            .is_some_and(|a| a.started.elapsed().as_secs_f64() > max)
+    }
+
     fn finish(&mut self) {
         let Some(a) = self.active.take() else {
             return;
         };
         let mut eq = self.engine.equilibrium();
         eq.report.wall_time_s = a.started.elapsed().as_secs_f64();
+        if eq.report.outcome == Outcome::InProgress {
+            // Stopped by the wall-clock budget, not by the engine.
+            eq.report.outcome = Outcome::OverBudget;
+            eq.report.converged = false;
+        }
         if let Some(u) = eq.unreachable.take() {
             let rejection = Rejection::Unreachable {
                 command: eq.command,
