@@ -251,6 +251,9 @@ async fn parameters_are_listed_and_set_through_the_standard_services() {
     service_ready(&list, &peer, T).await;
     service_ready(&set, &peer, T).await;
     service_ready(&get, &peer, T).await;
+    // Settle parameters set during a settle restart it (see the last test): let the startup
+    // settle finish first, so that the changes below meet the next command.
+    initial_state(&mut peer, "/dragline").await;
 
     let names = within(
         "list_parameters",
@@ -613,5 +616,50 @@ async fn extreme_parameter_values_never_wedge_the_node() {
         !node.stderr_text().contains("panicked"),
         "{}",
         node.stderr_text()
+    );
+}
+
+/// A parameter change reaches a settle in progress at once: the settle restarts with it.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_parameter_change_restarts_the_settle_in_progress() {
+    if !preflight("node_ros2_client", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 88;
+    let node = NodeProcess::start(domain, &[]);
+    let mut peer = Peer::new(domain, "param_interrupter");
+    let set = set_parameters_client(&mut peer, "/dragline/dragline_equilibrium");
+    service_ready(&set, &peer, T).await;
+    initial_state(&mut peer, "/dragline").await;
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let transient = peer
+        .subscription::<EquilibriumState>("/dragline/dragline_equilibrium/transient", STREAM_QOS);
+    let drag = peer.publisher::<Float64>("/dragline/drag_length_cmd");
+    // A 0.5 ft drag step: the paper's dynamic settle takes seconds of wall time.
+    let d = ft(14.6);
+    peer.publish_matched(&drag, Float64 { data: d }, T).await;
+    wait_for(&transient, T, |s| near(s.command.drag_length, d))
+        .await
+        .expect("the settle is under way");
+    // Mid-settle, 0.5 s of simulated time: the restarted settle cannot rest in it.
+    let req = SetParametersRequest {
+        parameter: vec![raw::Parameter {
+            name: "settle.max_time".into(),
+            value: ParameterValue::Double(0.5).into(),
+        }],
+    };
+    let r = within("set_parameters", set.async_call_service(req))
+        .await
+        .expect("set_parameters call");
+    assert!(r.results[0].successful, "{:?}", r.results[0]);
+    let s = wait_for(&state, T, |s| near(s.command.drag_length, d))
+        .await
+        .unwrap_or_else(|| panic!("no answer:\n{}", node.stderr_text()));
+    assert!(!s.report.converged, "{}", s.report.message);
+    assert!(
+        s.report.message.contains("settle.max_time"),
+        "{}",
+        s.report.message
     );
 }

@@ -5,8 +5,9 @@
 //! `set_parameters_atomically`).
 //!
 //! When a change takes effect:
-//! - `rig_file`, `preset`, `reel_speed`, `swing_speed` and `settle.*`: on the next command (a
-//!   settle in progress keeps what it started with; a new rig cold-starts at that command);
+//! - `rig_file`, `preset`, `reel_speed`, `swing_speed` and `settle.*`: at once for a settle in
+//!   progress (it restarts from where it is with the new values; a new rig cold-starts at its
+//!   command), else on the next command;
 //! - `transient_rate`, `tf_rate`, `world_frame`, `frame_prefix`: at once;
 //! - `initial.*`, `engine`, `service_mapping` and the recording ones (`record`, `bag_directory`,
 //!   `max_bag_size`, `max_bag_duration`): read-only after startup (set them with `-p` or a
@@ -602,6 +603,7 @@ impl Settings {
             engine: Method::Dynamic,
             service_mapping: ServiceMappingChoice::Cyclone,
             recording: RecordingSettings::default(),
+            settle_generation: 0,
         })
     }
 
@@ -623,8 +625,18 @@ impl Settings {
         if doc.read_only && phase == ParamPhase::Runtime {
             return Err(ParamValueError::ReadOnly { name: doc.name });
         }
-        doc.set(self, value)
+        doc.set(self, value)?;
+        if phase == ParamPhase::Runtime && shapes_a_settle(doc.name) {
+            self.settle_generation += 1;
+        }
+        Ok(())
     }
+}
+
+/// Whether a parameter is one a settle is made with (a change restarts a settle in progress).
+fn shapes_a_settle(name: &str) -> bool {
+    matches!(name, "rig_file" | "preset" | "reel_speed" | "swing_speed")
+        || (name.starts_with("settle.") && name != "settle.max_wall")
 }
 
 impl ServiceMappingChoice {

@@ -65,6 +65,10 @@ pub struct Settings {
     pub service_mapping: ServiceMappingChoice,
     /// `record`, `bag_directory`, `max_bag_size`, `max_bag_duration`.
     pub recording: RecordingSettings,
+    /// Counts the run-time changes of the parameters a settle is made with (`rig_file`,
+    /// `preset`, `reel_speed`, `swing_speed`, `settle.*`): the worker restarts a settle in
+    /// progress when it moves, so that the change takes effect at once.
+    pub settle_generation: u64,
 }
 
 /// The recording parameters (rosbag2's names for the roll-over limits).

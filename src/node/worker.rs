@@ -297,6 +297,8 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 struct Active {
     target: Target,
     started: Instant,
+    /// `Settings::settle_generation` when it started.
+    generation: u64,
 }
 
 struct Loop {
@@ -329,6 +331,7 @@ impl Loop {
         self.active = Some(Active {
             target: initial,
             started: now,
+            generation: read(&self.shared.settings).settle_generation,
         });
         loop {
             let Some((target, snapshots)) = self.take_inbox() else {
@@ -337,7 +340,7 @@ impl Loop {
             for tx in snapshots {
                 let _ = tx.send(self.engine.boxed_clone());
             }
-            if let Some(t) = target {
+            if let Some(t) = target.or_else(|| self.restart_for_new_settings()) {
                 self.retarget(t);
             }
             if self.active.is_some() {
@@ -358,6 +361,14 @@ impl Loop {
                 }
             }
         }
+    }
+
+    /// The settle in progress's target, if a parameter it is made with changed since it
+    /// started: it restarts with the new values.
+    fn restart_for_new_settings(&self) -> Option<Target> {
+        let a = self.active.as_ref()?;
+        let now = read(&self.shared.settings).settle_generation;
+        (now != a.generation).then(|| a.target.clone())
     }
 
     fn engine_failed(&mut self, what: String) {
@@ -479,6 +490,7 @@ impl Loop {
         self.active = Some(Active {
             target,
             started: now,
+            generation: read(&self.shared.settings).settle_generation,
         });
     }
 
