@@ -5,8 +5,10 @@
 //!   queue fed by cheap [`RecorderHandle`]s, flushes chunks on a timer, rolls files over by
 //!   size and duration, and reports drops and disk errors through [`RecorderStatus`].
 //! - [`BagReader`] lists a file's topics ([`BagInfo`], as `ros2 bag info`) and iterates its
-//!   messages ([`BagMessages`]), recovering a truncated file up to its last complete chunk.
+//!   messages ([`BagMessages`]), recovering a truncated file up to its last complete chunk and
+//!   every intact chunk around a damaged one.
 
+mod chunk;
 mod config;
 mod error;
 mod info;

@@ -1,21 +1,29 @@
-//! A start-to-end pass over an MCAP file's records that stops, rather than fails, at the first
-//! record it cannot read (the end of a truncated file, a damaged chunk).
+//! A start-to-end pass over an MCAP file's records that reads past damage: a chunk that fails
+//! its checks (CRC, lengths, decompression) is reported and skipped, and after a record that
+//! cannot be framed the pass resynchronises on the next intact chunk. It stops only at the
+//! data end, the end of the file, or when no intact chunk follows the damage.
 
+use std::collections::VecDeque;
 use std::fs::File;
-use std::io::{self, Read};
+use std::io::{self, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use mcap::records::{op, Record};
-use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
+use crate::record::chunk::{
+    chunk_length, chunk_name_bytes, chunk_probe_bytes, decode_chunk, ChunkRecords,
+    RECORD_PREFIX_BYTES,
+};
 use crate::record::error::RecordError;
 use crate::record::warning::BagWarning;
 
 /// Largest record or chunk (compressed or not) the reader accepts, unless the file is larger:
 /// a damaged length field then gives a warning, not a huge allocation.
 const RECORD_LENGTH_LIMIT_BYTES: u64 = 256 * 1024 * 1024;
-/// Largest single read, in bytes.
-const READ_BLOCK_BYTES: usize = 1024 * 1024;
+/// Bytes read at a time while searching for the next chunk after damage.
+const SEARCH_BLOCK_BYTES: u64 = 64 * 1024;
+/// Length of the MCAP magic at the start of the file, bytes.
+const MAGIC_BYTES: u64 = 8;
 
 /// One record of interest, owned.
 pub(crate) enum Scanned {
@@ -39,17 +47,52 @@ pub(crate) enum Scanned {
     DataEnd,
 }
 
-/// Drives mcap's sans-io linear reader over a file.
+/// A damaged chunk whose warning waits for the message indexes after it (their entries are
+/// the messages it held).
+struct LostChunk {
+    offset_bytes: u64,
+    reason: String,
+    lost_messages: Option<u64>,
+}
+
+impl LostChunk {
+    fn warning(self) -> BagWarning {
+        BagWarning::CorruptChunk {
+            offset_bytes: self.offset_bytes,
+            reason: self.reason,
+            lost_messages: self.lost_messages,
+        }
+    }
+}
+
+/// What lies at the reading position.
+enum Framed {
+    /// The end of the file, exactly at a record boundary.
+    End,
+    /// A record whose length fits in the file: its opcode and whole bytes (prefix included).
+    Record { opcode: u8, bytes: Vec<u8> },
+    /// Not a record: an unknown opcode, or a length beyond the file (`cut`) or the limit.
+    Bad { reason: String, cut: bool },
+}
+
+/// Reads a file's records from start to end, reading past damage (see the module).
 pub(crate) struct Scanner {
     file: File,
     file_size_bytes: u64,
-    bytes_read: u64,
-    reader: LinearReader,
+    limit_bytes: u64,
+    /// Where the next top-level record starts, bytes from the start of the file.
+    pos: u64,
+    /// Records of the chunk being read, and where that chunk starts.
+    chunk: VecDeque<(u8, Vec<u8>)>,
+    chunk_offset: u64,
+    /// Warnings and records due before anything else.
+    ready: VecDeque<Result<Scanned, BagWarning>>,
+    lost: Option<LostChunk>,
     finished: bool,
 }
 
 impl Scanner {
-    /// Opens `path` for a pass from its start (magic included).
+    /// Opens `path` for a pass from its start (after the magic, which the caller checked).
     pub(crate) fn open(path: &Path) -> Result<Self, RecordError> {
         let open_err = |source: io::Error| RecordError::Open {
             path: PathBuf::from(path),
@@ -57,17 +100,15 @@ impl Scanner {
         };
         let file = File::open(path).map_err(open_err)?;
         let file_size_bytes = file.metadata().map_err(open_err)?.len();
-        let limit = file_size_bytes.max(RECORD_LENGTH_LIMIT_BYTES);
-        let options = LinearReaderOptions::default()
-            .with_skip_end_magic(true)
-            // Yield a chunk's messages only once its CRC checks out: a torn chunk yields none.
-            .with_prevalidate_chunk_crcs(true)
-            .with_record_length_limit(usize::try_from(limit).unwrap_or(usize::MAX));
         Ok(Scanner {
             file,
             file_size_bytes,
-            bytes_read: 0,
-            reader: LinearReader::new_with_options(options),
+            limit_bytes: file_size_bytes.max(RECORD_LENGTH_LIMIT_BYTES),
+            pos: MAGIC_BYTES.min(file_size_bytes),
+            chunk: VecDeque::new(),
+            chunk_offset: 0,
+            ready: VecDeque::new(),
+            lost: None,
             finished: false,
         })
     }
@@ -77,120 +118,355 @@ impl Scanner {
         self.file_size_bytes
     }
 
-    /// The next record, `None` at the data end or the end of the file, or the warning that
-    /// says why reading stopped early. `want` tells whether a message on a channel id is
-    /// wanted with its payload.
+    /// The next record or warning; `None` at the data end, at the end of the file, or once
+    /// reading had to stop. `want` tells whether a message on a channel id is wanted with its
+    /// payload.
     pub(crate) fn next(
         &mut self,
         want: &dyn Fn(u16) -> bool,
     ) -> Option<Result<Scanned, BagWarning>> {
-        if self.finished {
-            return None;
-        }
         loop {
-            let event = match self.reader.next_event() {
-                None => {
-                    self.finished = true;
-                    return None;
-                }
-                Some(Err(err)) => {
-                    self.finished = true;
-                    return Some(Err(self.stop_warning(&err)));
-                }
-                Some(Ok(event)) => event,
-            };
-            match event {
-                LinearReadEvent::ReadRequest(need) => {
-                    let want_bytes = need.clamp(1, READ_BLOCK_BYTES);
-                    let buf = self.reader.insert(want_bytes);
-                    let n = loop {
-                        match self.file.read(buf) {
-                            Ok(n) => break n,
-                            Err(err) if err.kind() == io::ErrorKind::Interrupted => continue,
-                            Err(err) => {
-                                self.finished = true;
-                                return Some(Err(BagWarning::ReadFailed {
-                                    offset_bytes: self.bytes_read,
-                                    reason: err.to_string(),
-                                }));
-                            }
-                        }
-                    };
-                    self.bytes_read += n as u64;
-                    self.reader.notify_read(n);
-                }
-                LinearReadEvent::Record { opcode, data } => {
-                    if opcode == op::DATA_END {
-                        self.finished = true;
-                        return Some(Ok(Scanned::DataEnd));
+            if let Some(item) = self.ready.pop_front() {
+                return Some(item);
+            }
+            if let Some((opcode, body)) = self.chunk.pop_front() {
+                match scanned(opcode, &body, want) {
+                    Ok(Some(s)) => return Some(Ok(s)),
+                    Ok(None) => continue,
+                    Err(reason) => {
+                        return Some(Err(BagWarning::CorruptChunk {
+                            offset_bytes: self.chunk_offset,
+                            reason: format!("a record inside does not parse: {reason}"),
+                            lost_messages: None,
+                        }))
                     }
-                    if !matches!(
-                        opcode,
-                        op::HEADER | op::SCHEMA | op::CHANNEL | op::MESSAGE | op::METADATA
-                    ) {
-                        continue;
-                    }
-                    let record = match mcap::parse_record(opcode, data) {
-                        Ok(record) => record,
-                        Err(err) => {
-                            self.finished = true;
-                            let offset_bytes = self.bytes_read;
-                            return Some(Err(BagWarning::Damaged {
-                                offset_bytes,
-                                reason: err.to_string(),
-                            }));
-                        }
-                    };
-                    let scanned = match record {
-                        Record::Header(header) => Scanned::Header(header),
-                        Record::Schema { header, data } => Scanned::Schema {
-                            id: header.id,
-                            name: header.name,
-                            encoding: header.encoding,
-                            data: data.into_owned(),
-                        },
-                        Record::Channel(channel) => Scanned::Channel(channel),
-                        Record::Message { header, data } => {
-                            if want(header.channel_id) {
-                                Scanned::Message {
-                                    header,
-                                    data: data.into_owned(),
-                                }
-                            } else {
-                                Scanned::SkippedMessage(header)
-                            }
-                        }
-                        Record::Metadata(metadata) => Scanned::Metadata(metadata),
-                        _ => continue,
-                    };
-                    return Some(Ok(scanned));
                 }
+            }
+            if self.finished {
+                return None;
+            }
+            if let Err(w) = self.step(want) {
+                self.stop(Err(w));
             }
         }
     }
 
-    /// Classifies an error of the linear reader: the end of the file, or damage.
-    fn stop_warning(&self, err: &mcap::McapError) -> BagWarning {
-        let at_end = self.bytes_read >= self.file_size_bytes;
-        let size_limited = matches!(
-            err,
-            mcap::McapError::RecordTooLarge { .. } | mcap::McapError::ChunkTooLarge(_)
-        );
-        if at_end || matches!(err, mcap::McapError::UnexpectedEof) {
-            BagWarning::Truncated {
-                offset_bytes: self.bytes_read,
-                file_size_bytes: self.file_size_bytes,
-            }
-        } else if size_limited {
-            BagWarning::Damaged {
-                offset_bytes: self.bytes_read,
-                reason: format!("{err} (a length field larger than the file)"),
-            }
-        } else {
-            BagWarning::Damaged {
-                offset_bytes: self.bytes_read,
-                reason: err.to_string(),
+    /// Reads one top-level record and queues what it gives.
+    fn step(&mut self, want: &dyn Fn(u16) -> bool) -> Result<(), BagWarning> {
+        let offset = self.pos;
+        if let Some((op::CHUNK, length_field)) = self.frame_head(offset)? {
+            // A chunk is framed by the fields inside it, checked by its CRC: a damaged record
+            // length field then costs nothing.
+            if let Some((len, records)) = self.chunk_at(offset)? {
+                self.flush_lost();
+                let recorded = length_field.saturating_add(RECORD_PREFIX_BYTES);
+                if recorded != len {
+                    self.ready.push_back(Err(BagWarning::ChunkLengthDamaged {
+                        offset_bytes: offset,
+                        recorded_bytes: recorded,
+                        actual_bytes: len,
+                    }));
+                }
+                self.start_chunk(offset, records);
+                self.pos = offset + len;
+                return Ok(());
             }
         }
+        let (opcode, bytes) = match self.frame(offset)? {
+            Framed::End => {
+                self.stop(Ok(None));
+                return Ok(());
+            }
+            Framed::Bad { reason, cut } => return self.resync(offset, reason, cut),
+            Framed::Record { opcode, bytes } => (opcode, bytes),
+        };
+        let end = offset + bytes.len() as u64;
+        let body = &bytes[RECORD_PREFIX_BYTES as usize..];
+        match opcode {
+            op::MESSAGE_INDEX if self.lost.is_some() => {
+                let entries = match mcap::parse_record(opcode, body) {
+                    Ok(Record::MessageIndex(index)) => Some(index.records.len() as u64),
+                    _ => None,
+                };
+                if let Some(lost) = &mut self.lost {
+                    lost.lost_messages = lost.lost_messages.zip(entries).map(|(a, b)| a + b);
+                }
+                self.pos = end;
+            }
+            op::CHUNK => {
+                // Not intact (see above): why, and whether its framing can be trusted.
+                self.flush_lost();
+                match decode_chunk(&bytes, self.limit_bytes) {
+                    Ok(_) => {
+                        let reason = "its lengths disagree".to_string();
+                        self.lost = Some(LostChunk {
+                            offset_bytes: offset,
+                            reason,
+                            lost_messages: None,
+                        });
+                        self.flush_lost();
+                        return self.resync_quietly(offset);
+                    }
+                    Err(reason) => {
+                        // Its length agreed with the next record: its message indexes follow.
+                        let trusted = chunk_length(&bytes) == Some(bytes.len() as u64)
+                            && self.plausible_at(end)?;
+                        self.lost = Some(LostChunk {
+                            offset_bytes: offset,
+                            reason,
+                            lost_messages: trusted.then_some(0),
+                        });
+                        if trusted {
+                            self.pos = end;
+                        } else {
+                            self.flush_lost();
+                            return self.resync_quietly(offset);
+                        }
+                    }
+                }
+            }
+            op::DATA_END | op::FOOTER => {
+                self.flush_lost();
+                self.stop(Ok((opcode == op::DATA_END).then_some(Scanned::DataEnd)));
+            }
+            op::HEADER | op::SCHEMA | op::CHANNEL | op::MESSAGE | op::METADATA => {
+                self.flush_lost();
+                match scanned(opcode, body, want) {
+                    Ok(s) => {
+                        self.ready.extend(s.map(Ok));
+                        self.pos = end;
+                    }
+                    Err(reason) => return self.resync(offset, reason, false),
+                }
+            }
+            _ => {
+                self.flush_lost();
+                self.pos = end;
+            }
+        }
+        Ok(())
     }
+
+    /// Ends the pass, with a last item.
+    fn stop(&mut self, last: Result<Option<Scanned>, BagWarning>) {
+        self.flush_lost();
+        match last {
+            Ok(s) => self.ready.extend(s.map(Ok)),
+            Err(w) => self.ready.push_back(Err(w)),
+        }
+        self.finished = true;
+    }
+
+    fn flush_lost(&mut self) {
+        if let Some(lost) = self.lost.take() {
+            self.ready.push_back(Err(lost.warning()));
+        }
+    }
+
+    fn start_chunk(&mut self, offset: u64, records: ChunkRecords) {
+        self.chunk = records.into();
+        self.chunk_offset = offset;
+    }
+
+    /// After a record at `offset` that cannot be read for `reason`: goes on at the next intact
+    /// chunk, saying what was skipped, or stops (truncated when the record ran past the end).
+    fn resync(&mut self, offset: u64, reason: String, cut: bool) -> Result<(), BagWarning> {
+        self.flush_lost();
+        match self.find_chunk(offset + 1)? {
+            Some((at, bytes, records)) => {
+                self.ready.push_back(Err(BagWarning::Skipped {
+                    offset_bytes: offset,
+                    resumed_at_bytes: at,
+                    reason,
+                }));
+                self.start_chunk(at, records);
+                self.pos = at + bytes;
+            }
+            None if cut => self.stop(Err(BagWarning::Truncated {
+                offset_bytes: offset,
+                file_size_bytes: self.file_size_bytes,
+            })),
+            None => self.stop(Err(BagWarning::Damaged {
+                offset_bytes: offset,
+                reason,
+            })),
+        }
+        Ok(())
+    }
+
+    /// Goes on at the next intact chunk after a damaged chunk at `offset` (already reported),
+    /// or stops.
+    fn resync_quietly(&mut self, offset: u64) -> Result<(), BagWarning> {
+        match self.find_chunk(offset + 1)? {
+            Some((at, bytes, records)) => {
+                self.start_chunk(at, records);
+                self.pos = at + bytes;
+            }
+            None => self.stop(Ok(None)),
+        }
+        Ok(())
+    }
+
+    /// The first intact chunk at or after `from`: its offset, length and records. A candidate
+    /// is an opcode 0x06 followed by a plausible compression name and length, whose content
+    /// decompresses and matches its CRC.
+    fn find_chunk(&mut self, from: u64) -> Result<Option<(u64, u64, ChunkRecords)>, BagWarning> {
+        let mut block_start = from;
+        while block_start < self.file_size_bytes {
+            let n = SEARCH_BLOCK_BYTES.min(self.file_size_bytes - block_start);
+            let block = self.read_at(block_start, n)?;
+            for (i, _) in block.iter().enumerate().filter(|(_, b)| **b == op::CHUNK) {
+                let at = block_start + i as u64;
+                // Most candidates fail on the compression name's length: check it in the
+                // block when it is there, without another read.
+                let probe = usize::try_from(chunk_probe_bytes(0)).unwrap_or(usize::MAX);
+                if block.len() - i >= probe && chunk_name_bytes(&block[i..]).is_none() {
+                    continue;
+                }
+                if let Some(found) = self.chunk_at(at)? {
+                    return Ok(Some((at, found.0, found.1)));
+                }
+            }
+            block_start += n;
+        }
+        Ok(None)
+    }
+
+    /// The intact chunk at `at`, if there is one: its length and records.
+    fn chunk_at(&mut self, at: u64) -> Result<Option<(u64, ChunkRecords)>, BagWarning> {
+        let left = self.file_size_bytes - at;
+        let short = chunk_probe_bytes(0);
+        if left < short {
+            return Ok(None);
+        }
+        let head = self.read_at(at, short)?;
+        let Some(name) = chunk_name_bytes(&head) else {
+            return Ok(None);
+        };
+        if left < chunk_probe_bytes(name) {
+            return Ok(None);
+        }
+        let head = self.read_at(at, chunk_probe_bytes(name))?;
+        let Some(len) = chunk_length(&head).filter(|&l| l <= left && l <= self.limit_bytes) else {
+            return Ok(None);
+        };
+        let mut bytes = self.read_at(at, len)?;
+        // Decoded by the lengths inside it, whatever its length field says.
+        bytes[1..9].copy_from_slice(&(len - RECORD_PREFIX_BYTES).to_le_bytes());
+        Ok(decode_chunk(&bytes, self.limit_bytes)
+            .ok()
+            .map(|records| (len, records)))
+    }
+
+    /// True when a record could start at `at`: the end of the file, or a known opcode whose
+    /// length fits in the file.
+    fn plausible_at(&mut self, at: u64) -> Result<bool, BagWarning> {
+        Ok(match self.frame_head(at)? {
+            None => at == self.file_size_bytes,
+            Some((opcode, len)) => {
+                known_opcode(opcode) && len <= self.file_size_bytes - at - RECORD_PREFIX_BYTES
+            }
+        })
+    }
+
+    /// Opcode and length of the record at `at`, if the file has 9 bytes there.
+    fn frame_head(&mut self, at: u64) -> Result<Option<(u8, u64)>, BagWarning> {
+        if self.file_size_bytes.saturating_sub(at) < RECORD_PREFIX_BYTES {
+            return Ok(None);
+        }
+        let head = self.read_at(at, RECORD_PREFIX_BYTES)?;
+        let mut len = [0u8; 8];
+        len.copy_from_slice(&head[1..9]);
+        Ok(Some((head[0], u64::from_le_bytes(len))))
+    }
+
+    fn frame(&mut self, at: u64) -> Result<Framed, BagWarning> {
+        let left = self.file_size_bytes.saturating_sub(at);
+        if left == 0 {
+            return Ok(Framed::End);
+        }
+        let Some((opcode, len)) = self.frame_head(at)? else {
+            return Ok(Framed::Bad {
+                reason: format!("{left} bytes left, less than a record's opcode and length"),
+                cut: true,
+            });
+        };
+        if !known_opcode(opcode) {
+            return Ok(Framed::Bad {
+                reason: format!("unknown opcode {opcode:#04x}"),
+                cut: false,
+            });
+        }
+        let room = left - RECORD_PREFIX_BYTES;
+        if len > room {
+            return Ok(Framed::Bad {
+                reason: format!(
+                    "record of opcode {opcode:#04x} claims {len} bytes, {room} left in the file"
+                ),
+                cut: true,
+            });
+        }
+        if len > self.limit_bytes {
+            return Ok(Framed::Bad {
+                reason: format!("record of opcode {opcode:#04x} claims {len} bytes"),
+                cut: false,
+            });
+        }
+        let bytes = self.read_at(at, RECORD_PREFIX_BYTES + len)?;
+        Ok(Framed::Record { opcode, bytes })
+    }
+
+    /// `len` bytes at `at` (the caller checked they are in the file).
+    fn read_at(&mut self, at: u64, len: u64) -> Result<Vec<u8>, BagWarning> {
+        let failed = |err: io::Error| BagWarning::ReadFailed {
+            offset_bytes: at,
+            reason: err.to_string(),
+        };
+        let len = usize::try_from(len).map_err(|e| BagWarning::ReadFailed {
+            offset_bytes: at,
+            reason: e.to_string(),
+        })?;
+        self.file.seek(SeekFrom::Start(at)).map_err(failed)?;
+        let mut buf = vec![0u8; len];
+        self.file.read_exact(&mut buf).map_err(failed)?;
+        Ok(buf)
+    }
+}
+
+/// Opcodes of the MCAP specification (0x01 header to 0x0F data end) and the user range.
+fn known_opcode(opcode: u8) -> bool {
+    matches!(opcode, op::HEADER..=op::DATA_END | 0x80..=0xff)
+}
+
+/// The record of interest `opcode` and `body` make, if it is one, or why it does not parse.
+fn scanned(opcode: u8, body: &[u8], want: &dyn Fn(u16) -> bool) -> Result<Option<Scanned>, String> {
+    if !matches!(
+        opcode,
+        op::HEADER | op::SCHEMA | op::CHANNEL | op::MESSAGE | op::METADATA
+    ) {
+        return Ok(None);
+    }
+    let record = mcap::parse_record(opcode, body).map_err(|e| e.to_string())?;
+    Ok(Some(match record {
+        Record::Header(header) => Scanned::Header(header),
+        Record::Schema { header, data } => Scanned::Schema {
+            id: header.id,
+            name: header.name,
+            encoding: header.encoding,
+            data: data.into_owned(),
+        },
+        Record::Channel(channel) => Scanned::Channel(channel),
+        Record::Message { header, data } => {
+            if want(header.channel_id) {
+                Scanned::Message {
+                    header,
+                    data: data.into_owned(),
+                }
+            } else {
+                Scanned::SkippedMessage(header)
+            }
+        }
+        Record::Metadata(metadata) => Scanned::Metadata(metadata),
+        _ => return Ok(None),
+    }))
 }
