@@ -14,8 +14,11 @@ use crate::record::warning::BagWarning;
 pub struct TopicSummary {
     /// The topic.
     pub topic: Arc<BagTopic>,
-    /// Its messages in the file.
+    /// Its messages that can be read.
     pub message_count: u64,
+    /// Its messages the summary counts but that are in damaged parts of the file (0 when
+    /// nothing is damaged or the file has no summary).
+    pub lost_message_count: u64,
 }
 
 /// A metadata record (e.g. the rig YAML and the node's parameters).
@@ -41,7 +44,7 @@ pub struct BagInfo {
     /// True when the file has its summary section (it was finished properly). When false the
     /// counts are those of the messages recovered by reading the file through.
     pub complete: bool,
-    /// Messages in the file (all topics).
+    /// Messages in the file that can be read (all topics).
     pub message_count: u64,
     /// Earliest log time, ns since the Unix epoch; `None` without messages.
     pub start_time_ns: Option<u64>,
@@ -148,9 +151,14 @@ impl fmt::Display for BagInfo {
         }
         for (i, t) in self.topics.iter().enumerate() {
             let lead = if i == 0 { "Topic information: " } else { PAD };
+            let lost = if t.lost_message_count > 0 {
+                format!(" ({} lost)", t.lost_message_count)
+            } else {
+                String::new()
+            };
             writeln!(
                 f,
-                "{lead}Topic: {} | Type: {} | Count: {} | Serialization Format: {}",
+                "{lead}Topic: {} | Type: {} | Count: {}{lost} | Serialization Format: {}",
                 t.topic.topic, t.topic.type_name, t.message_count, t.topic.message_encoding
             )?;
         }

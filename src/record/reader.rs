@@ -216,7 +216,10 @@ impl BagReader {
             warnings: self.warnings.clone(),
         };
         match self.summary.as_ref().filter(|s| s.stats.is_some()) {
-            Some(summary) => self.info_from_summary(summary, &mut info)?,
+            Some(summary) => {
+                self.info_from_summary(summary, &mut info)?;
+                self.check_against_scan(&mut info)?;
+            }
             None => self.info_from_scan(&mut info)?,
         }
         info.topics
@@ -230,7 +233,51 @@ impl BagReader {
                 });
             }
         }
+        // Opening and reading may notice the same thing (a damaged header): say it once.
+        let mut seen = HashSet::new();
+        info.warnings.retain(|w| seen.insert(w.clone()));
         Ok(info)
+    }
+
+    /// Reads every chunk (checking its CRC) even though the summary describes the file: when
+    /// damage is found, the counts and times become those of the messages that can be read,
+    /// and the warnings say what is damaged and how many messages the summary counts are lost.
+    fn check_against_scan(&self, info: &mut BagInfo) -> Result<(), RecordError> {
+        let mut scan = BagInfo {
+            message_count: 0,
+            start_time_ns: None,
+            end_time_ns: None,
+            warnings: Vec::new(),
+            topics: Vec::new(),
+            metadata: Vec::new(),
+            ..info.clone()
+        };
+        self.info_from_scan(&mut scan)?;
+        if !scan.warnings.iter().any(BagWarning::is_damage) {
+            return Ok(());
+        }
+        let total = info.message_count;
+        info.message_count = scan.message_count;
+        info.start_time_ns = scan.start_time_ns;
+        info.end_time_ns = scan.end_time_ns;
+        for t in &mut info.topics {
+            let read = scan
+                .topics
+                .iter()
+                .find(|s| s.topic.channel_id == t.topic.channel_id)
+                .map_or(0, |s| s.message_count);
+            t.lost_message_count = t.message_count.saturating_sub(read);
+            t.message_count = read;
+        }
+        info.warnings
+            .extend(scan.warnings.into_iter().filter(BagWarning::is_damage));
+        if total > scan.message_count {
+            info.warnings.push(BagWarning::MessagesLost {
+                lost: total - scan.message_count,
+                total,
+            });
+        }
+        Ok(())
     }
 
     fn info_from_summary(
@@ -264,6 +311,7 @@ impl BagReader {
             info.topics.push(TopicSummary {
                 topic: Arc::new(BagTopic::from_summary(channel)),
                 message_count: counts.get(&channel.id).copied().unwrap_or(0),
+                lost_message_count: 0,
             });
         }
         let mut file = File::open(&self.path).map_err(|source| RecordError::Open {
@@ -288,11 +336,18 @@ impl BagReader {
     fn info_from_scan(&self, info: &mut BagInfo) -> Result<(), RecordError> {
         let mut scanner = Scanner::open(&self.path)?;
         let mut schemas: HashMap<u16, SchemaParts> = HashMap::new();
-        let mut topics: BTreeMap<u16, BagTopic> = BTreeMap::new();
+        // The summary's channels name the messages of a chunk whose channel records were
+        // in a damaged chunk.
+        let mut topics: BTreeMap<u16, BagTopic> = self
+            .summary
+            .iter()
+            .flat_map(|s| s.channels.values())
+            .map(|c| (c.id, BagTopic::from_summary(c)))
+            .collect();
         let mut counts: HashMap<u16, u64> = HashMap::new();
         let mut unknown_channels = HashSet::new();
         let mut saw_data_end = false;
-        let mut stopped = None;
+        let mut warnings = Vec::new();
         while let Some(item) = scanner.next(&|_| false) {
             match item {
                 Ok(Scanned::Schema {
@@ -333,28 +388,30 @@ impl BagReader {
                 }),
                 Ok(Scanned::DataEnd) => saw_data_end = true,
                 Ok(Scanned::Header(_)) => {}
-                Err(w) => stopped = Some(w),
+                Err(w) => warnings.push(w),
             }
         }
-        match stopped {
-            Some(w) => info.warnings.push(w),
-            None if !saw_data_end => info.warnings.push(BagWarning::Truncated {
+        if !saw_data_end && !warnings.iter().any(BagWarning::is_stop) {
+            warnings.push(BagWarning::Truncated {
                 offset_bytes: scanner.file_size_bytes(),
                 file_size_bytes: scanner.file_size_bytes(),
-            }),
-            None => {}
+            });
         }
+        info.warnings.extend(warnings);
         for (id, topic) in topics {
             info.topics.push(TopicSummary {
                 topic: Arc::new(topic),
                 message_count: counts.get(&id).copied().unwrap_or(0),
+                lost_message_count: 0,
             });
         }
         Ok(())
     }
 
     /// The messages of the topics in `filter`, in file order (the order they were recorded).
-    /// Reading stops, with a warning, at the end of a truncated file or at a damaged chunk.
+    /// A damaged chunk is skipped with a warning ([`BagWarning::CorruptChunk`]); after damage
+    /// that breaks the records' framing, reading goes on at the next intact chunk
+    /// ([`BagWarning::Skipped`]); it stops at the end of a truncated file.
     pub fn messages(&self, filter: &TopicFilter) -> Result<BagMessages, RecordError> {
         let scanner = Scanner::open(&self.path)?;
         let mut messages = BagMessages {
@@ -446,7 +503,7 @@ impl BagMessages {
             return;
         }
         self.ended = true;
-        if !self.saw_data_end && !self.warnings.iter().any(is_stop_warning) {
+        if !self.saw_data_end && !self.warnings.iter().any(BagWarning::is_stop) {
             self.warnings.push(BagWarning::Truncated {
                 offset_bytes: self.scanner.file_size_bytes(),
                 file_size_bytes: self.scanner.file_size_bytes(),
@@ -465,13 +522,6 @@ impl BagMessages {
             self.warnings.push(BagWarning::UnknownTopic { topic });
         }
     }
-}
-
-fn is_stop_warning(w: &BagWarning) -> bool {
-    matches!(
-        w,
-        BagWarning::Truncated { .. } | BagWarning::Damaged { .. } | BagWarning::ReadFailed { .. }
-    )
 }
 
 impl Iterator for BagMessages {
