@@ -162,10 +162,11 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         .collect();
     if content.answers.is_empty() {
         return Err(Failure::input(format!(
-            "{}: {} command messages but no recorded equilibrium ({}/state, dragline_msgs/msg/EquilibriumState) to compare with",
+            "{}: {} command messages but no recorded equilibrium ({}/state, dragline_msgs/msg/EquilibriumState) to compare with{}",
             a.bag.display(),
             content.commands.len(),
-            content.namespace
+            content.namespace,
+            content.damage_note(&format!("{}/state", content.namespace))
         )));
     }
     let plan = Plan::build(

@@ -10,6 +10,7 @@
 
 mod chunk;
 mod config;
+mod damage;
 mod error;
 mod info;
 mod naming;
@@ -25,6 +26,7 @@ mod writer;
 mod writer_task;
 
 pub use config::RecorderConfig;
+pub use damage::BagDamage;
 pub use error::{DropReason, RecordError};
 pub use info::{BagInfo, BagMetadata, TopicSummary};
 pub use naming::{bag_file_path, run_stem, UtcTime};

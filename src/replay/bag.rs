@@ -12,7 +12,7 @@ use crate::node::interface;
 use crate::node::msgs::{
     from_cdr, Command as CommandMsg, EquilibriumState, Float64, PoseStamped, RosType,
 };
-use crate::record::{BagInfo, BagMetadata, BagReader, RecordError, TopicFilter};
+use crate::record::{BagDamage, BagInfo, BagMetadata, BagReader, RecordError, TopicFilter};
 use crate::replay::compare::{RecordedSegment, RecordedValues};
 use crate::replay::plan::CommandEvent;
 use crate::settle::Command;
@@ -142,6 +142,26 @@ pub struct BagContent {
     pub unknown_topics: Vec<String>,
     /// Everything noticed while reading (truncation, undecodable messages, ...), deduplicated.
     pub warnings: Vec<String>,
+    /// What damaged chunks and records cost (empty for an intact file).
+    pub damage: BagDamage,
+}
+
+impl BagContent {
+    /// `; <topic> lists N messages, lost in the bag's damage (...)` when `topic` is in the bag
+    /// but damage took (some of) its messages; empty otherwise. For an error message.
+    pub fn damage_note(&self, topic: &str) -> String {
+        let lost = self.info.topic(topic).map_or(0, |t| t.lost_message_count);
+        if self.damage.is_empty() {
+            String::new()
+        } else if lost > 0 {
+            format!(
+                "; the bag lists {lost} messages on {topic} that were lost in its damage ({})",
+                self.damage
+            )
+        } else {
+            format!("; the bag is damaged ({})", self.damage)
+        }
+    }
 }
 
 /// Why a bag cannot be replayed.
@@ -159,6 +179,16 @@ pub enum BagError {
         path: String,
         /// The namespaces found.
         found: String,
+    },
+    /// The node's topics are in the bag but damage took every message of theirs.
+    #[error("{path}: the bag lists the node's topics ({topics}) but none of their messages could be read: {damage}; nothing to replay (`dragline bag-info` says what is damaged)")]
+    LostInDamage {
+        /// The file.
+        path: String,
+        /// The node's topics listed, with the messages the summary counts.
+        topics: String,
+        /// The damage.
+        damage: BagDamage,
     },
     /// Neither command messages nor recorded equilibria.
     #[error("{path}: no command and no state messages in the bag{detail}: nothing to replay (the node's command topics are <ns>/hoist_length_cmd, drag_length_cmd, boom_azimuth_cmd (std_msgs/msg/Float64) and <ns>/command (dragline_msgs/msg/Command); its answers <ns>/state (dragline_msgs/msg/EquilibriumState))")]
@@ -214,13 +244,15 @@ pub fn read(path: &Path, namespace: Option<&str>) -> Result<BagContent, BagError
         })
         .map(|t| t.message_count)
         .sum();
+    let damage_of_info = BagDamage::from_warnings(&info.warnings);
     if node_messages == 0 && info.complete {
-        return Err(nothing_to_replay(path, &info, &ns));
+        return Err(nothing_read(path, &info, &ns, &roles, damage_of_info));
     }
 
     let mut commands = Vec::new();
     let mut answers: Vec<RecordedAnswer> = Vec::new();
     let mut extras: Vec<(u64, Extra)> = Vec::new();
+    let mut read_warnings = Vec::new();
     if !used.is_empty() {
         let mut messages = reader.messages(&filter)?;
         for m in messages.by_ref() {
@@ -294,9 +326,21 @@ pub fn read(path: &Path, namespace: Option<&str>) -> Result<BagContent, BagError
             }
         }
         warnings.extend(messages.warnings().iter().map(|w| w.to_string()));
+        read_warnings.extend(messages.warnings().iter().cloned());
     }
+    let damage = BagDamage::from_warnings(info.warnings.iter().chain(&read_warnings));
     if commands.is_empty() && answers.is_empty() {
-        return Err(nothing_to_replay(path, &info, &ns));
+        return Err(nothing_read(path, &info, &ns, &roles, damage));
+    }
+    if commands.is_empty() && !damage.is_empty() {
+        let listed: Vec<&str> = node_topics(&roles, &ns, |r| matches!(r, Role::Command(_)));
+        if !listed.is_empty() {
+            warnings.push(format!(
+                "no command message could be read though the bag lists {}: lost in its damage \
+                 ({damage}); each answer is settled at its own command",
+                listed.join(", ")
+            ));
+        }
     }
     commands.sort_by_key(|c| c.log_time_ns);
     answers.sort_by_key(|a| a.log_time_ns);
@@ -312,6 +356,7 @@ pub fn read(path: &Path, namespace: Option<&str>) -> Result<BagContent, BagError
         topics_used: used,
         unknown_topics: unknown,
         warnings,
+        damage,
     })
 }
 
@@ -365,6 +410,50 @@ fn shown_namespace(ns: &str) -> &str {
         "/"
     } else {
         ns
+    }
+}
+
+/// The node's topics under `ns` whose role `pick` accepts, sorted.
+fn node_topics<'a>(
+    roles: &'a [(String, String, String, Role)],
+    ns: &str,
+    pick: fn(&Role) -> bool,
+) -> Vec<&'a str> {
+    let mut topics: Vec<&str> = roles
+        .iter()
+        .filter(|r| r.2 == ns && pick(&r.3))
+        .map(|r| r.0.as_str())
+        .collect();
+    topics.sort_unstable();
+    topics
+}
+
+/// No command and no answer could be read: because damage took them (the topics are listed),
+/// or because the bag has none.
+fn nothing_read(
+    path: &Path,
+    info: &BagInfo,
+    ns: &str,
+    roles: &[(String, String, String, Role)],
+    damage: BagDamage,
+) -> BagError {
+    let listed = node_topics(roles, ns, |r| matches!(r, Role::Command(_) | Role::State));
+    if damage.is_empty() || listed.is_empty() {
+        return nothing_to_replay(path, info, ns);
+    }
+    let topics: Vec<String> = listed
+        .iter()
+        .map(|t| match info.topic(t) {
+            Some(s) if s.lost_message_count > 0 => {
+                format!("{t}: {} messages lost", s.lost_message_count)
+            }
+            _ => (*t).to_owned(),
+        })
+        .collect();
+    BagError::LostInDamage {
+        path: path.display().to_string(),
+        topics: topics.join(", "),
+        damage,
     }
 }
 

@@ -1,0 +1,121 @@
+//! [`BagDamage`]: what the reader's warnings say was lost, in one line for an error message.
+
+use std::fmt;
+
+use crate::record::warning::BagWarning;
+
+/// Offsets shown in full before the rest are counted only.
+const OFFSETS_SHOWN: usize = 5;
+
+/// The damage a bag's warnings report: where, and how many messages it cost.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct BagDamage {
+    /// Starts of the damaged chunks and records, bytes from the start of the file, ascending.
+    pub offsets_bytes: Vec<u64>,
+    /// Messages lost, when known (the summary's count less those read, or the message indexes
+    /// of the damaged chunks).
+    pub lost_messages: Option<u64>,
+    /// The file ends inside a record (or has no summary): what followed is missing.
+    pub truncated: bool,
+}
+
+impl BagDamage {
+    /// Gathers the damage in `warnings` (other warnings are ignored).
+    pub fn from_warnings<'a>(warnings: impl IntoIterator<Item = &'a BagWarning>) -> Self {
+        let mut damage = BagDamage::default();
+        let mut summary_lost = None;
+        let mut chunk_lost = Some(0u64);
+        for w in warnings {
+            if let Some(offset) = w.damage_offset_bytes() {
+                damage.offsets_bytes.push(offset);
+            }
+            match w {
+                BagWarning::MessagesLost { lost, .. } => summary_lost = Some(*lost),
+                BagWarning::CorruptChunk { lost_messages, .. } => {
+                    chunk_lost = chunk_lost.zip(*lost_messages).map(|(a, b)| a + b);
+                }
+                BagWarning::Skipped { .. } | BagWarning::Damaged { .. } => chunk_lost = None,
+                BagWarning::Truncated { .. } | BagWarning::ReadFailed { .. } => {
+                    damage.truncated = true;
+                }
+                _ => {}
+            }
+        }
+        damage.offsets_bytes.sort_unstable();
+        damage.offsets_bytes.dedup();
+        damage.lost_messages = summary_lost.or(if damage.offsets_bytes.is_empty() {
+            None
+        } else {
+            chunk_lost
+        });
+        damage
+    }
+
+    /// True when nothing is damaged or missing.
+    pub fn is_empty(&self) -> bool {
+        self.offsets_bytes.is_empty() && !self.truncated && self.lost_messages.is_none()
+    }
+}
+
+impl fmt::Display for BagDamage {
+    /// `2 damaged chunks or records (at bytes 4096, 81920), 1500 messages lost`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut parts = Vec::new();
+        if !self.offsets_bytes.is_empty() {
+            let n = self.offsets_bytes.len();
+            let mut at: Vec<String> = self
+                .offsets_bytes
+                .iter()
+                .take(OFFSETS_SHOWN)
+                .map(u64::to_string)
+                .collect();
+            if n > OFFSETS_SHOWN {
+                at.push(format!("and {} more", n - OFFSETS_SHOWN));
+            }
+            parts.push(if n == 1 {
+                format!("1 damaged chunk or record (at byte {})", at.join(", "))
+            } else {
+                format!("{n} damaged chunks or records (at bytes {})", at.join(", "))
+            });
+        }
+        if let Some(n) = self.lost_messages {
+            parts.push(format!("{n} messages lost"));
+        }
+        if self.truncated {
+            parts.push("the file cut short".to_string());
+        }
+        if parts.is_empty() {
+            return write!(f, "no damage");
+        }
+        write!(f, "{}", parts.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_chunks_and_losses() {
+        let w = [
+            BagWarning::CorruptChunk {
+                offset_bytes: 900,
+                reason: "crc".into(),
+                lost_messages: Some(10),
+            },
+            BagWarning::CorruptChunk {
+                offset_bytes: 100,
+                reason: "crc".into(),
+                lost_messages: Some(5),
+            },
+        ];
+        let d = BagDamage::from_warnings(&w);
+        assert_eq!(d.offsets_bytes, vec![100, 900]);
+        assert_eq!(d.lost_messages, Some(15));
+        assert_eq!(
+            d.to_string(),
+            "2 damaged chunks or records (at bytes 100, 900), 15 messages lost"
+        );
+        assert!(BagDamage::from_warnings(&[BagWarning::NoSummary]).is_empty());
+    }
+}
