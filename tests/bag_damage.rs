@@ -511,6 +511,21 @@ fn replay_says_the_command_messages_were_lost_to_damage() {
     );
     assert!(text.contains(&format!("at byte {}", c.offset)), "{text}");
 
+    // Without the summary the command topic's channel record was in the damaged chunk: the
+    // topic is unknown, but the refusal says the bag is damaged.
+    let cut = f.variant("commands_lost_cut.mcap", |b| {
+        flip(b, c.offset + c.len / 2);
+        b.truncate(f.data_end());
+    });
+    let (code, text) = replay(&cut);
+    println!("{text}");
+    assert_eq!(code, 2, "{text}");
+    assert!(
+        text.contains("the bag is damaged (1 damaged chunk or record"),
+        "{text}"
+    );
+    assert!(text.contains(&format!("at byte {}", c.offset)), "{text}");
+
     // The undamaged bag has its commands but no states: the usual refusal, no damage named.
     let (code, text) = replay(&f.bag);
     assert_eq!(code, 2, "{text}");

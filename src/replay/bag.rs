@@ -438,8 +438,16 @@ fn nothing_read(
     damage: BagDamage,
 ) -> BagError {
     let listed = node_topics(roles, ns, |r| matches!(r, Role::Command(_) | Role::State));
-    if damage.is_empty() || listed.is_empty() {
-        return nothing_to_replay(path, info, ns);
+    if damage.is_empty() {
+        return nothing_to_replay(path, info, ns, "");
+    }
+    if listed.is_empty() {
+        // Without a summary, a topic whose channel record was in a damaged chunk is unknown.
+        let note = format!(
+            "; the bag is damaged ({damage}): the damaged part may have held them \
+             (`dragline bag-info` says what is damaged)"
+        );
+        return nothing_to_replay(path, info, ns, &note);
     }
     let topics: Vec<String> = listed
         .iter()
@@ -457,7 +465,8 @@ fn nothing_read(
     }
 }
 
-fn nothing_to_replay(path: &Path, info: &BagInfo, ns: &str) -> BagError {
+/// The bag has no command and no `state` message; `note` is appended to what it has instead.
+fn nothing_to_replay(path: &Path, info: &BagInfo, ns: &str, note: &str) -> BagError {
     let topics: Vec<String> = info
         .topics
         .iter()
@@ -476,7 +485,7 @@ fn nothing_to_replay(path: &Path, info: &BagInfo, ns: &str) -> BagError {
     };
     BagError::NothingToReplay {
         path: path.display().to_string(),
-        detail,
+        detail: format!("{detail}{note}"),
     }
 }
 
