@@ -82,6 +82,11 @@ pub(crate) struct Scanner {
     limit_bytes: u64,
     /// Where the next top-level record starts, bytes from the start of the file.
     pos: u64,
+    /// The end of the last chunk read (or of the magic): every record before it was framed by
+    /// a checked chunk, so a search for the next chunk after damage starts here.
+    confirmed: u64,
+    /// The furthest position framed so far: records before it were yielded already.
+    high_water: u64,
     /// Records of the chunk being read, and where that chunk starts.
     chunk: VecDeque<(u8, Vec<u8>)>,
     chunk_offset: u64,
@@ -105,6 +110,8 @@ impl Scanner {
             file_size_bytes,
             limit_bytes: file_size_bytes.max(RECORD_LENGTH_LIMIT_BYTES),
             pos: MAGIC_BYTES.min(file_size_bytes),
+            confirmed: MAGIC_BYTES.min(file_size_bytes),
+            high_water: 0,
             chunk: VecDeque::new(),
             chunk_offset: 0,
             ready: VecDeque::new(),
@@ -167,8 +174,7 @@ impl Scanner {
                         actual_bytes: len,
                     }));
                 }
-                self.start_chunk(offset, records);
-                self.pos = offset + len;
+                self.start_chunk(offset, len, records);
                 return Ok(());
             }
         }
@@ -181,6 +187,9 @@ impl Scanner {
             Framed::Record { opcode, bytes } => (opcode, bytes),
         };
         let end = offset + bytes.len() as u64;
+        // Back before damage (see `resync`): what was yielded there is not yielded again.
+        let revisit = offset < self.high_water;
+        self.high_water = self.high_water.max(end);
         let body = &bytes[RECORD_PREFIX_BYTES as usize..];
         match opcode {
             op::MESSAGE_INDEX if self.lost.is_some() => {
@@ -233,7 +242,9 @@ impl Scanner {
                 self.flush_lost();
                 match scanned(opcode, body, want) {
                     Ok(s) => {
-                        self.ready.extend(s.map(Ok));
+                        if !revisit {
+                            self.ready.extend(s.map(Ok));
+                        }
                         self.pos = end;
                     }
                     Err(reason) => return self.resync(offset, reason, false),
@@ -263,24 +274,34 @@ impl Scanner {
         }
     }
 
-    fn start_chunk(&mut self, offset: u64, records: ChunkRecords) {
+    /// Reads on from the chunk at `offset`, `len` bytes long, its records first.
+    fn start_chunk(&mut self, offset: u64, len: u64, records: ChunkRecords) {
         self.chunk = records.into();
         self.chunk_offset = offset;
+        self.pos = offset + len;
+        self.confirmed = self.pos;
+        self.high_water = self.high_water.max(self.pos);
     }
 
     /// After a record at `offset` that cannot be read for `reason`: goes on at the next intact
     /// chunk, saying what was skipped, or stops (truncated when the record ran past the end).
+    /// The search starts after the last chunk read, not at `offset`: the length of a record
+    /// between them (a message index, say) may be what was damaged, and have led past chunks.
     fn resync(&mut self, offset: u64, reason: String, cut: bool) -> Result<(), BagWarning> {
         self.flush_lost();
-        match self.find_chunk(offset + 1)? {
+        let from = if self.confirmed < offset {
+            self.confirmed
+        } else {
+            offset + 1
+        };
+        match self.find_chunk(from)? {
             Some((at, bytes, records)) => {
                 self.ready.push_back(Err(BagWarning::Skipped {
                     offset_bytes: offset,
                     resumed_at_bytes: at,
                     reason,
                 }));
-                self.start_chunk(at, records);
-                self.pos = at + bytes;
+                self.start_chunk(at, bytes, records);
             }
             None if cut => self.stop(Err(BagWarning::Truncated {
                 offset_bytes: offset,
@@ -298,10 +319,7 @@ impl Scanner {
     /// or stops.
     fn resync_quietly(&mut self, offset: u64) -> Result<(), BagWarning> {
         match self.find_chunk(offset + 1)? {
-            Some((at, bytes, records)) => {
-                self.start_chunk(at, records);
-                self.pos = at + bytes;
-            }
+            Some((at, bytes, records)) => self.start_chunk(at, bytes, records),
             None => self.stop(Ok(None)),
         }
         Ok(())

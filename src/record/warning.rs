@@ -49,7 +49,8 @@ pub enum BagWarning {
         actual_bytes: u64,
     },
     /// A record could not be read; reading went on at the next intact chunk, skipping the
-    /// bytes between.
+    /// bytes between (or, when a length field before the record led there, at the first chunk
+    /// after the last one read).
     Skipped {
         /// Where the unreadable record starts, in bytes from the start of the file.
         offset_bytes: u64,
@@ -207,6 +208,15 @@ impl fmt::Display for BagWarning {
                 f,
                 "chunk at byte {offset_bytes} has a damaged length field ({recorded_bytes} bytes \
                  instead of {actual_bytes}): read by the lengths inside it, nothing lost"
+            ),
+            BagWarning::Skipped {
+                offset_bytes,
+                resumed_at_bytes,
+                reason,
+            } if resumed_at_bytes < offset_bytes => write!(
+                f,
+                "damaged record near byte {offset_bytes} ({reason}): a length field before it \
+                 was wrong; read on from the intact chunk at byte {resumed_at_bytes}"
             ),
             BagWarning::Skipped {
                 offset_bytes,
