@@ -16,7 +16,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use common::prereq;
-use dragline::record::{BagWriteOptions, BagWriter, TopicInfo};
+use dragline::record::{BagReader, BagWarning, BagWriteOptions, BagWriter, TopicFilter, TopicInfo};
 use serde_json::Value;
 
 /// Longest a command may take on a damaged bag, s.
@@ -567,4 +567,95 @@ fn a_probe_sized_bag_keeps_46_of_its_47_chunks() {
         assert!(text.contains("its 1512 messages lost"), "{text}");
         assert_no_repeated_lines(&text);
     }
+}
+
+/// The sequence numbers `BagReader::messages` yields for `path`, and its warnings.
+fn read_sequences(path: &Path) -> (Vec<u32>, Vec<BagWarning>) {
+    let reader = BagReader::open(path).expect("opens");
+    let mut messages = reader.messages(&TopicFilter::all()).expect("messages");
+    let seqs = messages.by_ref().map(|m| m.sequence).collect();
+    (seqs, messages.warnings().to_vec())
+}
+
+#[test]
+fn the_message_iterator_yields_every_message_of_the_intact_chunks() {
+    let f = Fixture::new(&corpus_sizes(), None);
+    let (all, warnings) = read_sequences(&f.bag);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(all.len(), CHUNKS * PER_CHUNK as usize);
+    let k = 7;
+    let c = f.chunk(k);
+    // Chunk k holds sequences k * PER_CHUNK + 1 ..= (k + 1) * PER_CHUNK.
+    let expected: Vec<u32> = all
+        .iter()
+        .copied()
+        .filter(|s| (s - 1) / PER_CHUNK != k as u32)
+        .collect();
+    let flipped = f.variant("iter.mcap", |b| flip(b, c.offset + c.len / 2));
+    let cut = f.variant("iter_cut.mcap", |b| {
+        flip(b, c.offset + c.len / 2);
+        b.truncate(f.data_end());
+    });
+    let opcode = f.variant("iter_opcode.mcap", |b| {
+        b[c.offset] = 0x55;
+        b.truncate(f.data_end());
+    });
+    for path in [&flipped, &cut, &opcode] {
+        let (seqs, warnings) = read_sequences(path);
+        assert_eq!(seqs, expected, "{path:?}: {warnings:?}");
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.damage_offset_bytes() == Some(c.offset as u64)),
+            "{path:?}: {warnings:?}"
+        );
+    }
+}
+
+#[test]
+fn random_flips_and_cuts_never_panic_the_reader() {
+    let f = Fixture::new(&corpus_sizes(), Some(5));
+    let n = f.bytes.len();
+    // A fixed linear congruential sequence: the same corpus every run.
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move |below: usize| {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((state >> 33) as usize) % below
+    };
+    let start = Instant::now();
+    let total = CHUNKS * PER_CHUNK as usize;
+    let mut min_read = total;
+    for i in 0..400 {
+        let path = f.variant("random.mcap", |b| {
+            for _ in 0..1 + i % 3 {
+                let at = next(n);
+                b[at] ^= 1 << next(8);
+            }
+            if i % 4 == 3 {
+                b.truncate(next(n));
+            }
+        });
+        let Ok(reader) = BagReader::open(&path) else {
+            continue;
+        };
+        let info = reader.info().expect("info");
+        let mut messages = reader.messages(&TopicFilter::all()).expect("messages");
+        let read = messages.by_ref().count();
+        assert!(read <= total);
+        if i % 4 != 3 && info.complete {
+            // Up to three flipped bits with the summary intact: at most three chunks lost.
+            assert!(
+                read >= total - 3 * PER_CHUNK as usize,
+                "{i}: {read} read: {:?}",
+                messages.warnings()
+            );
+        }
+        min_read = min_read.min(read);
+    }
+    println!(
+        "400 randomly damaged bags read in {:.2} s (fewest messages read: {min_read})",
+        start.elapsed().as_secs_f64()
+    );
 }
