@@ -205,33 +205,26 @@ impl Scanner {
             op::CHUNK => {
                 // Not intact (see above): why, and whether its framing can be trusted.
                 self.flush_lost();
-                match decode_chunk(&bytes, self.limit_bytes) {
-                    Ok(_) => {
-                        let reason = "its lengths disagree".to_string();
-                        self.lost = Some(LostChunk {
-                            offset_bytes: offset,
-                            reason,
-                            lost_messages: None,
-                        });
-                        self.flush_lost();
-                        return self.resync_quietly(offset);
-                    }
-                    Err(reason) => {
-                        // Its length agreed with the next record: its message indexes follow.
-                        let trusted = chunk_length(&bytes) == Some(bytes.len() as u64)
-                            && self.plausible_at(end)?;
-                        self.lost = Some(LostChunk {
-                            offset_bytes: offset,
-                            reason,
-                            lost_messages: trusted.then_some(0),
-                        });
-                        if trusted {
-                            self.pos = end;
-                        } else {
-                            self.flush_lost();
-                            return self.resync_quietly(offset);
-                        }
-                    }
+                let reason = match decode_chunk(&bytes, self.limit_bytes) {
+                    Ok(_) => "its record length disagrees with the lengths inside it".to_string(),
+                    Err(reason) => reason,
+                };
+                // Its lengths agree and a record follows: its message indexes come next, and
+                // their entries are the messages it held.
+                if chunk_length(&bytes) == Some(bytes.len() as u64) && self.plausible_at(end)? {
+                    self.lost = Some(LostChunk {
+                        offset_bytes: offset,
+                        reason,
+                        lost_messages: Some(0),
+                    });
+                    self.pos = end;
+                } else {
+                    self.ready.push_back(Err(BagWarning::CorruptChunk {
+                        offset_bytes: offset,
+                        reason,
+                        lost_messages: None,
+                    }));
+                    return self.resync_quietly(offset);
                 }
             }
             op::DATA_END | op::FOOTER => {
