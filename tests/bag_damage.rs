@@ -487,6 +487,40 @@ fn broken_length_fields_resynchronise_on_the_next_chunk() {
 }
 
 #[test]
+fn with_the_summary_a_skipped_chunk_is_named_with_its_messages() {
+    let f = Fixture::new(&corpus_sizes(), None);
+    let k = 6;
+    let c = f.chunk(k);
+    // The chunk's opcode broken: the record cannot be framed, the search skips past it, and the
+    // summary's chunk index says which chunk was in the skipped bytes and what it held.
+    let path = f.variant("skipped.mcap", |b| b[c.offset] = 0x55);
+    let (code, text) = bag_info(&path);
+    println!("{text}");
+    assert_eq!(code, 0, "{text}");
+    assert!(
+        text.contains(&format!(
+            "damaged record at byte {} (unknown opcode 0x55)",
+            c.offset
+        )),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("damaged chunk at byte {} (not read", c.offset)),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("its {PER_CHUNK} messages lost")),
+        "{text}"
+    );
+    assert_eq!(
+        messages_line(&text),
+        u64::from(PER_CHUNK) * (CHUNKS as u64 - 1),
+        "{text}"
+    );
+    assert_no_repeated_lines(&text);
+}
+
+#[test]
 fn replay_says_the_command_messages_were_lost_to_damage() {
     let k = 3;
     let f = Fixture::new(&corpus_sizes(), Some(k));

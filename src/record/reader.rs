@@ -218,9 +218,11 @@ impl BagReader {
         match self.summary.as_ref().filter(|s| s.stats.is_some()) {
             Some(summary) => {
                 self.info_from_summary(summary, &mut info)?;
-                self.check_against_scan(&mut info)?;
+                self.check_against_scan(summary, &mut info)?;
             }
-            None => self.info_from_scan(&mut info)?,
+            None => {
+                self.info_from_scan(&mut info)?;
+            }
         }
         info.topics
             .sort_by(|a, b| a.topic.topic.cmp(&b.topic.topic));
@@ -242,7 +244,11 @@ impl BagReader {
     /// Reads every chunk (checking its CRC) even though the summary describes the file: when
     /// damage is found, the counts and times become those of the messages that can be read,
     /// and the warnings say what is damaged and how many messages the summary counts are lost.
-    fn check_against_scan(&self, info: &mut BagInfo) -> Result<(), RecordError> {
+    fn check_against_scan(
+        &self,
+        summary: &mcap::Summary,
+        info: &mut BagInfo,
+    ) -> Result<(), RecordError> {
         let mut scan = BagInfo {
             message_count: 0,
             start_time_ns: None,
@@ -252,7 +258,7 @@ impl BagReader {
             metadata: Vec::new(),
             ..info.clone()
         };
-        self.info_from_scan(&mut scan)?;
+        let read: HashSet<u64> = self.info_from_scan(&mut scan)?.into_iter().collect();
         if !scan.warnings.iter().any(BagWarning::is_damage) {
             return Ok(());
         }
@@ -271,6 +277,7 @@ impl BagReader {
         }
         info.warnings
             .extend(scan.warnings.into_iter().filter(BagWarning::is_damage));
+        self.name_lost_chunks(summary, &read, info)?;
         if total > scan.message_count {
             info.warnings.push(BagWarning::MessagesLost {
                 lost: total - scan.message_count,
@@ -333,7 +340,58 @@ impl BagReader {
         Ok(())
     }
 
-    fn info_from_scan(&self, info: &mut BagInfo) -> Result<(), RecordError> {
+    /// The summary's chunk indexes name the chunks the scan did not read (skipped with damage
+    /// before them) and, from their message indexes, the messages each held.
+    fn name_lost_chunks(
+        &self,
+        summary: &mcap::Summary,
+        read: &HashSet<u64>,
+        info: &mut BagInfo,
+    ) -> Result<(), RecordError> {
+        let mut file = File::open(&self.path).map_err(|source| RecordError::Open {
+            path: self.path.clone(),
+            source,
+        })?;
+        let by_offset: HashMap<u64, &mcap::records::ChunkIndex> = summary
+            .chunk_indexes
+            .iter()
+            .map(|c| (c.chunk_start_offset, c))
+            .collect();
+        let mut named = HashSet::new();
+        for w in &mut info.warnings {
+            if let BagWarning::CorruptChunk {
+                offset_bytes,
+                lost_messages,
+                ..
+            } = w
+            {
+                named.insert(*offset_bytes);
+                if lost_messages.is_none() {
+                    *lost_messages = by_offset
+                        .get(offset_bytes)
+                        .and_then(|c| indexed_messages(&mut file, c, self.file_size_bytes));
+                }
+            }
+        }
+        let mut unread: Vec<&mcap::records::ChunkIndex> = summary
+            .chunk_indexes
+            .iter()
+            .filter(|c| !read.contains(&c.chunk_start_offset))
+            .filter(|c| !named.contains(&c.chunk_start_offset))
+            .collect();
+        unread.sort_by_key(|c| c.chunk_start_offset);
+        for c in unread {
+            info.warnings.push(BagWarning::CorruptChunk {
+                offset_bytes: c.chunk_start_offset,
+                reason: "not read: in the bytes skipped after damage".to_string(),
+                lost_messages: indexed_messages(&mut file, c, self.file_size_bytes),
+            });
+        }
+        Ok(())
+    }
+
+    /// Reads the file through; returns the starts of the chunks read.
+    fn info_from_scan(&self, info: &mut BagInfo) -> Result<Vec<u64>, RecordError> {
         let mut scanner = Scanner::open(&self.path)?;
         let mut schemas: HashMap<u16, SchemaParts> = HashMap::new();
         // The summary's channels name the messages of a chunk whose channel records were
@@ -405,7 +463,7 @@ impl BagReader {
                 lost_message_count: 0,
             });
         }
-        Ok(())
+        Ok(scanner.chunks_read().to_vec())
     }
 
     /// The messages of the topics in `filter`, in file order (the order they were recorded).
@@ -621,6 +679,39 @@ fn describe_start(bytes: &[u8]) -> String {
         })
         .collect();
     format!("starts with {} \"{text}\"", hex.join(" "))
+}
+
+/// The messages a chunk held, from the message index records its chunk index points at;
+/// `None` when one of them cannot be read.
+fn indexed_messages(
+    file: &mut File,
+    chunk: &mcap::records::ChunkIndex,
+    file_size_bytes: u64,
+) -> Option<u64> {
+    let mut total = 0u64;
+    for &offset in chunk.message_index_offsets.values() {
+        let mut prefix = [0u8; 9];
+        file.seek(SeekFrom::Start(offset)).ok()?;
+        file.read_exact(&mut prefix).ok()?;
+        let len = u64::from_le_bytes(prefix[1..].try_into().ok()?);
+        let fits = offset
+            .checked_add(9)
+            .and_then(|o| o.checked_add(len))
+            .is_some_and(|end| end <= file_size_bytes);
+        if prefix[0] != mcap::records::op::MESSAGE_INDEX
+            || len > chunk.message_index_length
+            || !fits
+        {
+            return None;
+        }
+        let mut body = vec![0u8; usize::try_from(len).ok()?];
+        file.read_exact(&mut body).ok()?;
+        match mcap::parse_record(prefix[0], &body).ok()? {
+            mcap::records::Record::MessageIndex(index) => total += index.records.len() as u64,
+            _ => return None,
+        }
+    }
+    Some(total)
 }
 
 fn read_summary(

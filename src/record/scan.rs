@@ -93,6 +93,8 @@ pub(crate) struct Scanner {
     /// Warnings and records due before anything else.
     ready: VecDeque<Result<Scanned, BagWarning>>,
     lost: Option<LostChunk>,
+    /// Starts of the chunks read, bytes from the start of the file.
+    chunks_read: Vec<u64>,
     finished: bool,
 }
 
@@ -116,6 +118,7 @@ impl Scanner {
             chunk_offset: 0,
             ready: VecDeque::new(),
             lost: None,
+            chunks_read: Vec::new(),
             finished: false,
         })
     }
@@ -123,6 +126,11 @@ impl Scanner {
     /// The file's size, in bytes.
     pub(crate) fn file_size_bytes(&self) -> u64 {
         self.file_size_bytes
+    }
+
+    /// Starts of the chunks read so far (intact ones), bytes from the start of the file.
+    pub(crate) fn chunks_read(&self) -> &[u64] {
+        &self.chunks_read
     }
 
     /// The next record or warning; `None` at the data end, at the end of the file, or once
@@ -271,6 +279,7 @@ impl Scanner {
     fn start_chunk(&mut self, offset: u64, len: u64, records: ChunkRecords) {
         self.chunk = records.into();
         self.chunk_offset = offset;
+        self.chunks_read.push(offset);
         self.pos = offset + len;
         self.confirmed = self.pos;
         self.high_water = self.high_water.max(self.pos);
