@@ -5,9 +5,12 @@
 //!   queue fed by cheap [`RecorderHandle`]s, flushes chunks on a timer, rolls files over by
 //!   size and duration, and reports drops and disk errors through [`RecorderStatus`].
 //! - [`BagReader`] lists a file's topics ([`BagInfo`], as `ros2 bag info`) and iterates its
-//!   messages ([`BagMessages`]), recovering a truncated file up to its last complete chunk.
+//!   messages ([`BagMessages`]), recovering a truncated file up to its last complete chunk and
+//!   every intact chunk around a damaged one.
 
+mod chunk;
 mod config;
+mod damage;
 mod error;
 mod info;
 mod naming;
@@ -23,6 +26,7 @@ mod writer;
 mod writer_task;
 
 pub use config::RecorderConfig;
+pub use damage::BagDamage;
 pub use error::{DropReason, RecordError};
 pub use info::{BagInfo, BagMetadata, TopicSummary};
 pub use naming::{bag_file_path, run_stem, UtcTime};
