@@ -170,13 +170,62 @@ pub const RATE: Range = Range {
     zero_off: true,
 };
 
+/// `dragline replay --publish --rate`: the speed factor of a replay (1 = recorded speed).
+pub const PLAY_RATE: Range = Range {
+    lo: 0.01,
+    hi: 1000.0,
+    unit: "(of recorded speed)",
+    reason: "below 0.01 a minute of bag takes almost two hours; \
+             above 1000 the messages go out as fast as DDS takes them anyway",
+    zero_off: false,
+};
+
+/// `dragline replay --publish --delay` and `--linger` (s): waits before and after a replay.
+pub const PLAY_WAIT: Range = Range {
+    lo: 0.0,
+    hi: 3600.0,
+    unit: "s",
+    reason: "discovery takes seconds; an hour is past any use",
+    zero_off: false,
+};
+
+/// `dragline maneuver --sample` (s): the time history's sampling interval.
+pub const MANEUVER_SAMPLE: Range = Range {
+    lo: 1e-4,
+    hi: 10.0,
+    unit: "s",
+    reason: "below 0.1 ms a row per few RK4 steps says nothing more; \
+             above 10 s the paper's 44 s manoeuvre has four rows",
+    zero_off: false,
+};
+
+/// `dragline calibrate --sigma-position` (m): the measured CG coordinates' 1-sigma noise.
+pub const SIGMA_POSITION: Range = Range {
+    lo: 1e-6,
+    hi: 1.0,
+    unit: "m",
+    reason: "no pose is measured to better than 1 µm; \
+             a 1 m error is larger than the reference rig's bucket",
+    zero_off: false,
+};
+
+/// `dragline calibrate --sigma-angle` (rad): the measured carry angles' 1-sigma noise.
+pub const SIGMA_ANGLE: Range = Range {
+    lo: 1e-6,
+    hi: 0.5,
+    unit: "rad",
+    reason: "no angle is measured to better than 1 µrad; \
+             beyond about 30 degrees a carry angle tells nothing",
+    zero_off: false,
+};
+
 /// Smallest RK4 step a rig may force (s): a rig whose stiffest element needs a smaller step
 /// is refused, naming the element, rather than stepping for hours. The reference rig steps
 /// at about 30 µs.
 pub const MIN_TIME_STEP_S: f64 = 1e-6;
 
 /// Every range with the key it is known by (rig file `settle.<key>`, node parameter, flag).
-pub const ALL: [(&str, Range); 10] = [
+pub const ALL: [(&str, Range); 15] = [
     ("settle.rest_speed", REST_SPEED),
     ("settle.rest_angular_rate", REST_ANGULAR_RATE),
     ("settle.rest_force_residual", REST_FORCE_RESIDUAL),
@@ -187,6 +236,11 @@ pub const ALL: [(&str, Range); 10] = [
     ("settle.swing_speed", SWING_SPEED),
     ("settle.time_step_safety", TIME_STEP_SAFETY),
     ("transient_rate, tf_rate", RATE),
+    ("replay --rate", PLAY_RATE),
+    ("replay --delay, --linger", PLAY_WAIT),
+    ("maneuver --sample", MANEUVER_SAMPLE),
+    ("calibrate --sigma-position", SIGMA_POSITION),
+    ("calibrate --sigma-angle", SIGMA_ANGLE),
 ];
 
 /// The ranges as a Markdown table (docs/rig.md carries it; a test keeps the two equal).

@@ -342,3 +342,40 @@ fn unparsable_numbers_are_refused_naming_the_option() {
         );
     }
 }
+
+#[test]
+fn other_commands_flags_are_checked_against_their_ranges() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("m.csv");
+    let csv = csv.to_str().expect("UTF-8 path");
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &[
+                "maneuver",
+                "--paper-example",
+                "--csv",
+                csv,
+                "--sample",
+                "1e308",
+            ],
+            "--sample 1e308 s is outside [1e-4, 10] s",
+        ),
+        (
+            &["maneuver", "--paper-example", "--csv", csv, "--sample", "0"],
+            "--sample 0 s is outside",
+        ),
+        (
+            &["replay", "--publish", "--rate", "5e-324", "no-such.mcap"],
+            "--rate 5e-324 (of recorded speed) is outside [0.01, 1000]",
+        ),
+        (
+            &["replay", "--publish", "--delay", "1e308", "no-such.mcap"],
+            "--delay 1e308 s is outside [0, 3600] s",
+        ),
+    ];
+    for (args, says) in cases {
+        let out = Command::new(BIN).args(args).output().expect("run dragline");
+        let stderr = refused(&out, &args.join(" "));
+        assert!(stderr.contains(says), "{args:?}: no `{says}` in:\n{stderr}");
+    }
+}

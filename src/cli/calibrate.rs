@@ -1,5 +1,6 @@
 //! `dragline calibrate`: fit named rig parameters to measured poses and write the calibrated rig.
 
+use super::common::in_range;
 use super::common::{refused_value, RigArgs};
 use super::progress::Progress;
 use super::units::{parse_length, FT};
@@ -9,6 +10,7 @@ use dragline::calibrate::{
     fit, largest_difference, resolve_spec, settle_all, settled_rms, EvalError, Evaluator, FitError,
     FitOptions, FitReport, FitStep, Noise, Parameter, Rms, Settled,
 };
+use dragline::ranges::{SIGMA_ANGLE, SIGMA_POSITION};
 use dragline::rig::REFERENCE_RIG_YAML;
 use dragline::units::parse_angle_deg;
 use serde::Serialize;
@@ -85,15 +87,6 @@ fn column_of(field: &'static str) -> &'static str {
     }
 }
 
-fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, Failure> {
-    match v {
-        Some(x) if !(x.is_finite() && x > 0.0) => Err(Failure::input(format!(
-            "--{name} = {x}: must be a positive number"
-        ))),
-        _ => Ok(v),
-    }
-}
-
 pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
     let (rig, _) = a.rig.load()?;
     let source_text = match &a.rig.rig {
@@ -116,8 +109,8 @@ pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
             )));
         }
     }
-    let sp = positive("sigma-position", a.sigma_position)?;
-    let sa = positive("sigma-angle", a.sigma_angle)?;
+    let sp = in_range("sigma-position", a.sigma_position, SIGMA_POSITION)?;
+    let sa = in_range("sigma-angle", a.sigma_angle, SIGMA_ANGLE)?;
     let stated_rows = poses.iter().all(|p| {
         let pos = p.cg_x_m.is_some() || p.cg_y_m.is_some() || p.cg_z_m.is_some();
         (!pos || p.sigma_position_m.is_some() || sp.is_some())

@@ -134,12 +134,17 @@ pub struct RigArgs {
     pub max_time: Option<f64>,
 }
 
-/// `--name`'s value, if given, checked against its range into `slot`.
-fn in_range(name: &str, v: Option<f64>, range: Range, slot: &mut f64) -> Result<(), Failure> {
-    if let Some(x) = v {
-        *slot = range
-            .check(x)
-            .map_err(|e| Failure::input(format!("--{name} {e}")))?;
+/// `--name`'s value, if given, checked against its range (the error names the flag).
+pub fn in_range(name: &str, v: Option<f64>, range: Range) -> Result<Option<f64>, Failure> {
+    v.map(|x| range.check(x))
+        .transpose()
+        .map_err(|e| Failure::input(format!("--{name} {e}")))
+}
+
+/// [`in_range`] into `slot`, when given.
+fn set_in_range(name: &str, v: Option<f64>, range: Range, slot: &mut f64) -> Result<(), Failure> {
+    if let Some(x) = in_range(name, v, range)? {
+        *slot = x;
     }
     Ok(())
 }
@@ -152,26 +157,26 @@ impl RigArgs {
             None => reference_rig(),
         };
         let s = &mut rig.settle;
-        in_range(
+        set_in_range(
             "rest-speed",
             self.rest_speed,
             REST_SPEED,
             &mut s.rest_speed_m_s,
         )?;
-        in_range(
+        set_in_range(
             "rest-angular-rate",
             self.rest_angular_rate,
             REST_ANGULAR_RATE,
             &mut s.rest_angular_rate_rad_s,
         )?;
-        in_range(
+        set_in_range(
             "rest-residual",
             self.rest_residual,
             REST_FORCE_RESIDUAL,
             &mut s.rest_force_residual,
         )?;
-        in_range("rest-hold", self.rest_hold, REST_HOLD, &mut s.rest_hold_s)?;
-        in_range("max-time", self.max_time, MAX_TIME, &mut s.max_time_s)?;
+        set_in_range("rest-hold", self.rest_hold, REST_HOLD, &mut s.rest_hold_s)?;
+        set_in_range("max-time", self.max_time, MAX_TIME, &mut s.max_time_s)?;
         let preset =
             find_preset(&rig, self.preset.as_deref()).map_err(|e| Failure::input(e.to_string()))?;
         Ok((rig, preset))

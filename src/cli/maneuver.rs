@@ -46,12 +46,9 @@ fn phase_name(p: &Phase) -> &'static str {
 
 pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     let (rig, preset) = a.rig.load()?;
-    if !(a.sample.is_finite() && a.sample > 0.0) {
-        return Err(Failure::input(format!(
-            "--sample {}: must be a positive number of seconds",
-            a.sample
-        )));
-    }
+    dragline::ranges::MANEUVER_SAMPLE
+        .check(a.sample)
+        .map_err(|e| Failure::input(format!("--sample {e}")))?;
     let file = std::fs::File::create(&a.csv).map_err(|e| {
         Failure::input(format!(
             "cannot create {}: {e} (check that the directory exists and is writable)",

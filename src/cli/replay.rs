@@ -376,15 +376,10 @@ fn print_settle(n: usize, total: usize, r: &SettleResult) {
 fn publish(a: &ReplayArgs) -> Result<(), Failure> {
     let opts = PlayOptions {
         rate: a.rate,
-        delay_s: non_negative("delay", a.delay)?,
-        linger_s: non_negative("linger", a.linger)?,
+        delay_s: a.delay,
+        linger_s: a.linger,
     };
-    if !(a.rate.is_finite() && a.rate > 0.0) {
-        return Err(Failure::input(format!(
-            "--rate {}: must be a positive number (1 = recorded speed)",
-            a.rate
-        )));
-    }
+    opts.check().map_err(Failure::input)?;
     let json = a.json;
     let report = play(&a.bag, &opts, |topics| {
         if !json {

@@ -195,17 +195,29 @@ fn body(type_name: &str, data: &[u8]) -> Result<Arc<[u8]>, BodyError> {
 }
 
 /// Plays the bag's outputs; `on_start` is told once the publishers exist.
+impl PlayOptions {
+    /// Each option against its range (`crate::ranges`), the error naming the flag.
+    pub fn check(&self) -> Result<(), String> {
+        use crate::ranges::{PLAY_RATE, PLAY_WAIT};
+        PLAY_RATE
+            .check(self.rate)
+            .map_err(|e| format!("--rate {e}"))?;
+        PLAY_WAIT
+            .check(self.delay_s)
+            .map_err(|e| format!("--delay {e}"))?;
+        PLAY_WAIT
+            .check(self.linger_s)
+            .map_err(|e| format!("--linger {e}"))?;
+        Ok(())
+    }
+}
+
 pub fn play(
     path: &Path,
     opts: &PlayOptions,
     on_start: impl FnOnce(&[PlayedTopic]),
 ) -> Result<PlayReport, PlayError> {
-    if !(opts.rate.is_finite() && opts.rate > 0.0) {
-        return Err(PlayError::Option(format!(
-            "--rate {}: must be a positive number (1 = recorded speed)",
-            opts.rate
-        )));
-    }
+    opts.check().map_err(PlayError::Option)?;
     let reader = BagReader::open(path)?;
     let info = reader.info()?;
     let mut warnings: Vec<String> = info.warnings.iter().map(|w| w.to_string()).collect();
