@@ -125,9 +125,10 @@ pub const REST_HOLD: Range = Range {
     lo: 1e-3,
     hi: 10.0,
     unit: "s",
-    reason: "under 1 ms is a few RK4 steps, too short to show rest; \
-             the slowest pendulum mode of a rig swings in a few seconds",
-    zero_off: false,
+    reason: "0 checks rest on one RK4 step (the chart's quick check); otherwise under 1 ms is \
+             a few RK4 steps, too short to show rest; the slowest pendulum mode of a rig swings \
+             in a few seconds",
+    zero_off: true,
 };
 
 /// `settle.max_time` (s): simulated time after which a settle is not converged.

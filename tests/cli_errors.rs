@@ -224,7 +224,8 @@ const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
         &["5e-324 rad/s", "[1e-9, 0.01]"]),
     (&["--hoist", "8", "--drag", "4.6", "--rest-residual", "1e308"], "--rest-residual",
         &["1e308", "not an equilibrium"]),
-    (&["--hoist", "8", "--drag", "4.6", "--rest-hold", "0"], "--rest-hold", &["[0.001, 10] s"]),
+    (&["--hoist", "8", "--drag", "4.6", "--rest-hold", "0.0005"], "--rest-hold",
+        &["0 or [0.001, 10] s"]),
     (&["--hoist", "8", "--drag", "4.6", "--max-time", "1e9"], "--max-time",
         &["1e9 s", "[0.001, 3600] s"]),
 ];

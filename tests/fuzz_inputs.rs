@@ -143,7 +143,7 @@ fn any_settle_option_is_refused_exactly_outside_its_range() {
         };
         *slot = v;
         Counts::add(&n.tried);
-        let ok = v.is_finite() && range.lo <= v && v <= range.hi;
+        let ok = v.is_finite() && (range.lo <= v && v <= range.hi || range.zero_off && v == 0.0);
         prop_assert_eq!(spec.check().is_ok(), ok, "field {} = {}", field, v);
         if ok {
             Counts::add(&n.answered);

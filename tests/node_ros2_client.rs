@@ -581,7 +581,9 @@ async fn extreme_parameter_values_never_wedge_the_node() {
         for v in extremes {
             tried += 1;
             let r = set_one(p.name, ParameterValue::Double(v)).await;
-            let rate_off = v == 0.0 && ["transient_rate", "tf_rate"].contains(&p.name);
+            // 0 is allowed for the rates (off) and the rest hold (a one-step check).
+            let rate_off =
+                v == 0.0 && ["transient_rate", "tf_rate", "settle.rest_hold"].contains(&p.name);
             assert_eq!(r.successful, rate_off, "{} = {v}: {r:?}", p.name);
             if !r.successful {
                 refused += 1;

@@ -139,7 +139,6 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ("hoist-limit-below-offset", "Invalid",
         &["`limits.hoist_length`", "machine.hoist_reel_offset", "no free rope"]),
     ("time-step-safety", "Invalid", &["`settle.time_step_safety`", "stability limit"]),
-    ("rest-hold-zero", "Invalid", &["`settle.rest_hold` = 0 s", "outside [0.001, 10] s"]),
     ("reel-speed-subnormal", "Invalid",
         &["`settle.reel_speed` = 5e-324 m/s", "outside [0.001, 10] m/s"]),
     ("rest-speed-huge", "Invalid", &["`settle.rest_speed` = 1e308 m/s", "round-off"]),

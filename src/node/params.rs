@@ -845,9 +845,9 @@ mod tests {
         );
         assert_eq!(
             refused("settle.rest_hold", ParameterValue::Double(-1.0)),
-            "parameter 'settle.rest_hold' = -1 s: must be in [0.001, 10] s: under 1 ms is a few \
-             RK4 steps, too short to show rest; the slowest pendulum mode of a rig swings in a \
-             few seconds"
+            "parameter 'settle.rest_hold' = -1 s: must be in 0 or [0.001, 10] s: 0 checks rest on \
+             one RK4 step (the chart's quick check); otherwise under 1 ms is a few RK4 steps, too \
+             short to show rest; the slowest pendulum mode of a rig swings in a few seconds"
         );
         assert_eq!(
             refused("reel_speed", ParameterValue::Integer(1)),
@@ -899,12 +899,15 @@ mod tests {
             "settle.max_time",
         ] {
             for v in [5e-324, 1e308, -1.0, 0.0, f64::NAN, f64::INFINITY] {
+                if v == 0.0 && name == "settle.rest_hold" {
+                    continue; // 0: a one-step rest check
+                }
                 let e = s
                     .apply(name, &ParameterValue::Double(v), ParamPhase::Runtime)
                     .expect_err(name)
                     .to_string();
                 assert!(
-                    e.contains(name) && e.contains("must be in [") && e.len() < 300,
+                    e.contains(name) && e.contains("must be in ") && e.len() < 400,
                     "{e}"
                 );
             }

@@ -280,8 +280,6 @@ bad("hoist-limit-below-offset", "the hoist minimum is shorter than the hoist ree
     sub(R, "limits", "hoist_length: [7.2, 10.4]", "hoist_length: [6.5, 10.4]"))
 bad("time-step-safety", "`settle.time_step_safety` is above 1 (beyond the RK4 stability limit)",
     setval(R, "settle", "time_step_safety", "1.5"))
-bad("rest-hold-zero", "`settle.rest_hold` is zero",
-    setval(R, "settle", "rest_hold", "0"))
 bad("reel-speed-subnormal", "`settle.reel_speed` is 5e-324 m/s (positive, but a reel of centuries)",
     setval(R, "settle", "reel_speed", "5e-324"))
 bad("rest-speed-huge", "`settle.rest_speed` is 1e308 m/s (would call a moving rig at rest)",
