@@ -1,7 +1,7 @@
-//! The physically sensible range of every tunable number of a settle, each with its unit and
-//! the reason for its bounds, in one place. The rig loader (and so `dragline replay`, whose
-//! stored rig is untrusted input), the command line's flags and the node's parameters all
-//! check against these, so that a value that passes one passes all, and none makes a settle
+//! The physically sensible range of every tunable number of a settle (and of the command line's
+//! other number flags), each with its unit and the reason for its bounds, in one place. The rig
+//! loader (and so `dragline replay`, whose stored rig is untrusted input), the command line's
+//! flags and the node's parameters all check against these, so that a value that passes one passes all, and none makes a settle
 //! run for hours or report rest where there is none ("finite and > 0" let `reel_speed` =
 //! 5e-324 wedge the node, and `--rest-speed 1e308` report a moving rig at rest).
 
@@ -15,7 +15,7 @@ pub struct Range {
     pub lo: f64,
     /// Upper bound (inclusive), in `unit`.
     pub hi: f64,
-    /// Unit of the value ("m/s", "s", "1" for a fraction).
+    /// Unit of the value ("m/s", "s"; a fraction says of what: "(of the rig weight)").
     pub unit: &'static str,
     /// Why the bounds are where they are, for the error message.
     pub reason: &'static str,

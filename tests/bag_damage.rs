@@ -151,6 +151,19 @@ fn messages_line(text: &str) -> u64 {
 }
 
 /// No line of the output is there twice.
+/// `bag-info` succeeded and named the damaged chunk at `offset` with its `lost` messages.
+fn assert_damaged_chunk(code: i32, text: &str, offset: u64, lost: usize) {
+    assert_eq!(code, 0, "{text}");
+    assert!(
+        text.contains(&format!("damaged chunk at byte {offset} (")),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("its {lost} messages lost")),
+        "{text}"
+    );
+}
+
 fn assert_no_repeated_lines(text: &str) {
     let mut seen = std::collections::HashSet::new();
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
@@ -377,16 +390,8 @@ fn one_flipped_chunk_loses_only_its_own_messages_with_or_without_the_summary() {
         // The summary intact: every chunk's CRC is checked anyway.
         let (code, text) = bag_info(&flipped);
         println!("{text}");
-        assert_eq!(code, 0, "{text}");
+        assert_damaged_chunk(code, &text, offset, lost);
         assert_eq!(messages_line(&text), (total - lost) as u64, "{text}");
-        assert!(
-            text.contains(&format!("damaged chunk at byte {offset} (")),
-            "{text}"
-        );
-        assert!(
-            text.contains(&format!("its {lost} messages lost")),
-            "{text}"
-        );
         assert!(
             text.contains(&format!(
                 "{lost} of the {total} messages the summary counts"
@@ -403,15 +408,7 @@ fn one_flipped_chunk_loses_only_its_own_messages_with_or_without_the_summary() {
         });
         let (code, text) = bag_info(&cut);
         println!("{text}");
-        assert_eq!(code, 0, "{text}");
-        assert!(
-            text.contains(&format!("damaged chunk at byte {offset} (")),
-            "{text}"
-        );
-        assert!(
-            text.contains(&format!("its {lost} messages lost")),
-            "{text}"
-        );
+        assert_damaged_chunk(code, &text, offset, lost);
         assert_no_repeated_lines(&text);
         if k > 0 {
             assert_eq!(messages_line(&text), (total - lost) as u64, "{text}");

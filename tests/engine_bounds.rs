@@ -1,5 +1,5 @@
 //! Bounded work in the engine itself: a settle stops at its step budget, reported over budget
-//! (not at rest); a settle whose ropes are still reeling is never reported at rest; settle
+//! (not at rest); a move that outlasts `max_time` is reported timed out, not converged; settle
 //! options out of their range and a rig that forces a sub-microsecond RK4 step are refused when
 //! the simulator is made, naming what is wrong.
 
@@ -29,8 +29,11 @@ fn a_settle_stops_at_its_step_budget_and_the_next_command_settles() {
     assert!(r.converged, "{r:?}");
 }
 
+/// The slowest reel the ranges allow, and a move far longer than `max_time`. (Rest is also
+/// reported only once the move has ended, `Simulator::at_commanded_rest`; the time factor
+/// keeps its phase at `Moving` while the ropes reel, so no valid input reaches that guard.)
 #[test]
-fn rest_is_never_reported_while_the_ropes_still_reel() {
+fn a_move_longer_than_max_time_is_reported_timed_out() {
     let mut rig = reference_rig();
     // The slowest reel the ranges allow: a 0.15 m drag step takes 150 s, past max_time.
     rig.settle.reel_speed_m_s = 1e-3;

@@ -59,7 +59,7 @@ impl Counts {
 
     fn print(&self, what: &str) {
         eprintln!(
-            "{what}: {} tried, {} refused, {} answered, 0 hangs",
+            "{what}: {} tried, {} refused, {} answered",
             self.tried.load(Ordering::Relaxed),
             self.refused.load(Ordering::Relaxed),
             self.answered.load(Ordering::Relaxed)

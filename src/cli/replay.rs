@@ -379,7 +379,7 @@ fn publish(a: &ReplayArgs) -> Result<(), Failure> {
         delay_s: a.delay,
         linger_s: a.linger,
     };
-    opts.check().map_err(Failure::input)?;
+    // `play` checks the options first (PlayOptions::check) and refuses them as input errors.
     let json = a.json;
     let report = play(&a.bag, &opts, |topics| {
         if !json {

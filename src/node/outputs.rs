@@ -29,7 +29,7 @@ use crate::node::names::NameResolver;
 use crate::node::publish;
 use crate::node::recording::NodeRecording;
 use crate::node::rosout::{logger_name, Rosout};
-use crate::node::settings::{period, read, SharedSettings};
+use crate::node::settings::{period, read, with, SharedSettings};
 use crate::node::tap::{TapPoint, TappedPublisher};
 use crate::node::worker::{Target, WorkerEvent};
 use crate::settle::{CommandUpdate, Rejection};
@@ -158,7 +158,10 @@ impl Outputs {
             Some(t) if self.diag_dirty => t + DIAGNOSTICS_MIN_GAP,
             Some(t) => t + DIAGNOSTICS_PERIOD,
         };
-        match (&self.last_tf, period(read(&self.settings).tf_rate_hz)) {
+        match (
+            &self.last_tf,
+            period(with(&self.settings, |s| s.tf_rate_hz)),
+        ) {
             (Some(_), Some(p)) => diag.min(self.last_tf_sent + p),
             _ => diag,
         }
@@ -169,7 +172,7 @@ impl Outputs {
     pub async fn on_timer(&mut self) {
         self.watch_recorder().await;
         let now = Instant::now();
-        let due = period(read(&self.settings).tf_rate_hz).map(|p| self.last_tf_sent + p);
+        let due = period(with(&self.settings, |s| s.tf_rate_hz)).map(|p| self.last_tf_sent + p);
         if due.is_some_and(|due| now >= due) {
             if let Some(mut tf) = self.last_tf.clone() {
                 let stamp = Time::now();
@@ -490,11 +493,8 @@ impl Outputs {
     /// entry (sent at the diagnostics pace, not per sample), and logged on `/rosout` the first
     /// time a topic sends one.
     async fn malformed(&mut self, source: &str, type_name: &str, reason: String) {
-        let first = !self.malformed.contains_key(source);
-        let entry = self
-            .malformed
-            .entry(source.to_owned())
-            .or_insert((0, String::new()));
+        let entry = self.malformed.entry(source.to_owned()).or_default();
+        let first = entry.0 == 0;
         entry.0 += 1;
         entry.1.clone_from(&reason);
         self.diag_dirty = true;
@@ -523,7 +523,7 @@ impl Outputs {
             DiagnosticStatus::WARN,
             &format!("{}: inputs", self.node_name),
             format!("{total} malformed command samples ignored"),
-            &read(&self.settings).rig.name,
+            &with(&self.settings, |s| s.rig.name.clone()),
             values,
         ))
     }

@@ -113,9 +113,15 @@ impl Settings {
 /// A copy of the current settings (a poisoned lock still holds valid settings: every write is
 /// a whole-value apply that leaves them unchanged on error).
 pub fn read(settings: &SharedSettings) -> Settings {
+    with(settings, Settings::clone)
+}
+
+/// `f` of the current settings, without copying them (for one field on a hot path: the
+/// worker looks between every chunk of RK4 steps).
+pub fn with<T>(settings: &SharedSettings, f: impl FnOnce(&Settings) -> T) -> T {
     match settings.read() {
-        Ok(g) => g.clone(),
-        Err(poisoned) => poisoned.into_inner().clone(),
+        Ok(g) => f(&g),
+        Err(poisoned) => f(&poisoned.into_inner()),
     }
 }
 

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, oneshot};
 
 use crate::model::Pose;
-use crate::node::settings::{period, read, SharedSettings};
+use crate::node::settings::{period, read, with, SharedSettings};
 use crate::rig::RigSpec;
 use crate::settle::{
     find_preset, merged_spec, Command, EngineFactory, Equilibrium, Outcome, SettleEngine,
@@ -160,13 +160,7 @@ impl WorkerHandle {
         source: Arc<str>,
         stamp_ns: i64,
     ) -> Result<Target, Rejection> {
-        let limits = {
-            let s = match self.shared.settings.read() {
-                Ok(g) => g,
-                Err(p) => p.into_inner(),
-            };
-            s.rig.limits
-        };
+        let limits = with(&self.shared.settings, |s| s.rig.limits);
         let mut inbox = self.shared.lock();
         let command = update.apply_to(&inbox.base);
         command.validate(&limits).map_err(Rejection::Invalid)?;
@@ -331,7 +325,7 @@ impl Loop {
         self.active = Some(Active {
             target: initial,
             started: now,
-            generation: read(&self.shared.settings).settle_generation,
+            generation: with(&self.shared.settings, |s| s.settle_generation),
         });
         loop {
             let Some((target, snapshots)) = self.take_inbox() else {
@@ -367,7 +361,7 @@ impl Loop {
     /// started: it restarts with the new values.
     fn restart_for_new_settings(&self) -> Option<Target> {
         let a = self.active.as_ref()?;
-        let now = read(&self.shared.settings).settle_generation;
+        let now = with(&self.shared.settings, |s| s.settle_generation);
         (now != a.generation).then(|| a.target.clone())
     }
 
@@ -490,16 +484,12 @@ impl Loop {
         self.active = Some(Active {
             target,
             started: now,
-            generation: read(&self.shared.settings).settle_generation,
+            generation: with(&self.shared.settings, |s| s.settle_generation),
         });
     }
 
     fn transient_period(&self) -> Option<Duration> {
-        let hz = match self.shared.settings.read() {
-            Ok(g) => g.transient_rate_hz,
-            Err(p) => p.into_inner().transient_rate_hz,
-        };
-        period(hz)
+        period(with(&self.shared.settings, |s| s.transient_rate_hz))
     }
 
     fn maybe_transient(&mut self) {
@@ -530,10 +520,7 @@ impl Loop {
     /// Whether the settle in progress has run longer than the `settle.max_wall` parameter: a
     /// bound beside the engine's step budget that holds on any machine.
     fn over_wall_budget(&self) -> bool {
-        let max = match self.shared.settings.read() {
-            Ok(g) => g.max_wall_s,
-            Err(p) => p.into_inner().max_wall_s,
-        };
+        let max = with(&self.shared.settings, |s| s.max_wall_s);
         self.active
             .as_ref()
             .is_some_and(|a| a.started.elapsed().as_secs_f64() > max)

@@ -444,7 +444,6 @@ impl Simulator {
         true
     }
 
-    /// Whether this settle has ended: at rest with no move left, timed out, or diverged.
     /// At rest, and at the commanded lengths and azimuth: the move is over. Only this is
     /// reported as rest, so that a rest found while the ropes still reel (a reel too slow to
     /// move them, say) is never published as the answer to the command.
@@ -452,6 +451,8 @@ impl Simulator {
         self.ctl.at_rest() && self.t_s >= self.schedule.end_s()
     }
 
+    /// Whether this settle has ended: at rest with no move left, timed out, diverged, or out
+    /// of its step budget.
     pub fn done(&self) -> bool {
         self.diverged
             || self.at_commanded_rest()
