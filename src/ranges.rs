@@ -5,8 +5,6 @@
 //! run for hours or report rest where there is none ("finite and > 0" let `reel_speed` =
 //! 5e-324 wedge the node, and `--rest-speed 1e308` report a moving rig at rest).
 
-use crate::rig::SettleSpec;
-
 /// A closed range `[lo, hi]` a number must lie in (or 0, where 0 switches something off),
 /// with its unit and why.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -220,13 +218,175 @@ pub const SIGMA_ANGLE: Range = Range {
     zero_off: false,
 };
 
+/// `gravity` (m/s²), along -z.
+pub const GRAVITY: Range = Range {
+    lo: 1.0,
+    hi: 25.0,
+    unit: "m/s^2",
+    reason:
+        "from the Moon's 1.6 to Jupiter's 24.8; Earth's 32.2 is in ft/s^2: convert the file to SI",
+    zero_off: false,
+};
+
+/// `bodies.<name>.mass` (kg).
+pub const BODY_MASS: Range = Range {
+    lo: 1e-3,
+    hi: 1e6,
+    unit: "kg",
+    reason: "a rigging part under 1 g is below any model's scale; the largest dragline bucket \
+             with its load weighs under 1000 t",
+    zero_off: false,
+};
+
+/// Each principal moment of `bodies.<name>.inertia` (kg·m²), about the CG.
+pub const INERTIA: Range = Range {
+    lo: 1e-9,
+    hi: 1e9,
+    unit: "kg*m^2",
+    reason: "1e-9 is a 1 g part 1 mm across; 1e9 is 1000 t at 30 m",
+    zero_off: false,
+};
+
+/// Every point coordinate (machine points, body CGs and points, the payload's CG) and
+/// `limits.ground_z` (m).
+pub const COORDINATE: Range = Range {
+    lo: -1e4,
+    hi: 1e4,
+    unit: "m",
+    reason: "the longest dragline boom is about 130 m; a coordinate beyond 10 km is a slip \
+             (a unit, or a digit)",
+    zero_off: false,
+};
+
+/// `machine.hoist_reel_offset` and `machine.drag_reel_offset` (m): rope held off the free span.
+pub const REEL_OFFSET: Range = Range {
+    lo: 0.0,
+    hi: 1e4,
+    unit: "m",
+    reason: "no dragline carries 10 km of rope",
+    zero_off: false,
+};
+
+/// A fixed `ropes.<name>.length` and each end of `limits.hoist_length`/`drag_length` (m).
+pub const ROPE_LENGTH: Range = Range {
+    lo: 1e-3,
+    hi: 1e4,
+    unit: "m",
+    reason: "a segment under 1 mm is not rigging; no dragline carries 10 km of rope",
+    zero_off: false,
+};
+
+/// Each end of `limits.boom_azimuth` (rad).
+pub const AZIMUTH_LIMIT: Range = Range {
+    lo: -2.0 * std::f64::consts::PI,
+    hi: 2.0 * std::f64::consts::PI,
+    unit: "rad",
+    reason: "a boom swings at most a full turn either way from its zero; degrees are not radians",
+    zero_off: false,
+};
+
+/// `limits.min_hoist_tension_fraction` (of the rig weight): below it the hoist is slack.
+pub const FRACTION: Range = Range {
+    lo: 0.0,
+    hi: 1.0,
+    unit: "(of the rig weight)",
+    reason: "a fraction of the rig weight",
+    zero_off: false,
+};
+
+/// `limits.max_payload` and `payload.mass` (kg).
+pub const PAYLOAD_MASS: Range = Range {
+    lo: 0.0,
+    hi: 1e6,
+    unit: "kg",
+    reason: "the largest dragline bucket carries about 250 t; 1000 t is past any",
+    zero_off: false,
+};
+
+/// `ropes.<name>.mass_per_length` (kg/m).
+pub const MASS_PER_LENGTH: Range = Range {
+    lo: 1e-5,
+    hi: 1e4,
+    unit: "kg/m",
+    reason: "1e-5 kg/m is a steel wire 0.04 mm thick; the heaviest dragline chain weighs under \
+             1 t/m",
+    zero_off: false,
+};
+
+/// `ropes.<name>.ea_static` (N): axial stiffness.
+pub const EA_STATIC: Range = Range {
+    lo: 1.0,
+    hi: 1e11,
+    unit: "N",
+    reason: "below 1 N a rope doubles its length under 100 g; 1e11 N is a solid steel bar \
+             0.7 m across, a dragline's 130 mm rope is about 1e9 N",
+    zero_off: false,
+};
+
+/// `ropes.<name>.ea_dynamic_arm` (N): the Maxwell arm's stiffness, 0 for none.
+pub const EA_DYNAMIC_ARM: Range = Range {
+    lo: 0.0,
+    hi: 1e11,
+    unit: "N",
+    reason: "0 is a purely elastic rope; as ea_static above",
+    zero_off: false,
+};
+
+/// `ropes.<name>.relaxation_time` (s): the Maxwell arm's time constant.
+pub const RELAXATION_TIME: Range = Range {
+    lo: 1e-6,
+    hi: 1e3,
+    unit: "s",
+    reason: "under 1 µs is below the smallest RK4 step; a rope relaxing over more than \
+             a quarter of an hour is not visco-elastic on a settle's scale",
+    zero_off: false,
+};
+
+/// The artificial loads' `damping_rate`, `crossing_damping_rate` and their angular twins (1/s).
+pub const DAMPING_RATE: Range = Range {
+    lo: 0.0,
+    hi: 1e4,
+    unit: "1/s",
+    reason: "the paper's are under 100/s; past 1e4/s the damping alone would need a step \
+             under 0.3 ms",
+    zero_off: false,
+};
+
+/// The artificial loads' `force_factor` (kg/m) and `moment_factor` (kg*m^2).
+pub const DAMPING_FACTOR: Range = Range {
+    lo: 0.0,
+    hi: 1e6,
+    unit: "(kg/m or kg*m^2)",
+    reason: "the paper's are under 20; a million times that is past any rig",
+    zero_off: false,
+};
+
+/// The artificial loads' `min_`/`max_force` (N) and `min_`/`max_moment` (N*m); a missing
+/// maximum means no cap.
+pub const DAMPING_CAP: Range = Range {
+    lo: 0.0,
+    hi: 1e9,
+    unit: "(N or N*m)",
+    reason: "1e9 N is a hundred times the weight of the largest dragline",
+    zero_off: false,
+};
+
+/// The artificial loads' `crossing_time` and `time_factor.ramp_up`/`ramp_down` (s).
+pub const DAMPING_TIME: Range = Range {
+    lo: 0.0,
+    hi: 60.0,
+    unit: "s",
+    reason: "a settle rests within a minute of simulated time",
+    zero_off: false,
+};
+
 /// Smallest RK4 step a rig may force (s): a rig whose stiffest element needs a smaller step
 /// is refused, naming the element, rather than stepping for hours. The reference rig steps
 /// at about 30 µs.
 pub const MIN_TIME_STEP_S: f64 = 1e-6;
 
-/// Every range with the key it is known by (rig file `settle.<key>`, node parameter, flag).
-pub const ALL: [(&str, Range); 15] = [
+/// Every range with the key it is known by (rig file key, node parameter, flag).
+pub const ALL: &[(&str, Range)] = &[
     ("settle.rest_speed", REST_SPEED),
     ("settle.rest_angular_rate", REST_ANGULAR_RATE),
     ("settle.rest_force_residual", REST_FORCE_RESIDUAL),
@@ -242,6 +402,38 @@ pub const ALL: [(&str, Range); 15] = [
     ("maneuver --sample", MANEUVER_SAMPLE),
     ("calibrate --sigma-position", SIGMA_POSITION),
     ("calibrate --sigma-angle", SIGMA_ANGLE),
+    ("gravity", GRAVITY),
+    ("bodies.*.mass", BODY_MASS),
+    ("bodies.*.inertia (each principal moment)", INERTIA),
+    (
+        "machine.*, bodies.*.cg, bodies.*.points.*, payload.cg, limits.ground_z",
+        COORDINATE,
+    ),
+    (
+        "machine.hoist_reel_offset, machine.drag_reel_offset",
+        REEL_OFFSET,
+    ),
+    (
+        "ropes.*.length, limits.hoist_length, limits.drag_length",
+        ROPE_LENGTH,
+    ),
+    ("limits.boom_azimuth", AZIMUTH_LIMIT),
+    ("limits.min_hoist_tension_fraction", FRACTION),
+    ("limits.max_payload, payload.mass", PAYLOAD_MASS),
+    ("ropes.*.mass_per_length", MASS_PER_LENGTH),
+    ("ropes.*.ea_static", EA_STATIC),
+    ("ropes.*.ea_dynamic_arm", EA_DYNAMIC_ARM),
+    ("ropes.*.relaxation_time", RELAXATION_TIME),
+    ("artificial_loads_*.*.*damping_rate", DAMPING_RATE),
+    (
+        "artificial_loads_*.*.force_factor, moment_factor",
+        DAMPING_FACTOR,
+    ),
+    ("artificial_loads_*.*.min_*, max_*", DAMPING_CAP),
+    (
+        "artificial_loads_*.*.*crossing_time, time_factor.ramp_*",
+        DAMPING_TIME,
+    ),
 ];
 
 /// The ranges as a Markdown table (docs/rig.md carries it; a test keeps the two equal).
@@ -257,34 +449,6 @@ pub fn markdown_table() -> String {
 /// about four minutes of wall time): past it the settle stops, reported over budget, however
 /// much simulated time `max_time` leaves.
 pub const MAX_STEPS: u64 = 5_000_000;
-
-impl SettleSpec {
-    /// Each field checked against its range; the error names the field (its rig-file key).
-    pub fn check(&self) -> Result<(), (&'static str, OutOfRange)> {
-        let fields: [(&'static str, f64, Range); 8] = [
-            ("rest_speed", self.rest_speed_m_s, REST_SPEED),
-            (
-                "rest_angular_rate",
-                self.rest_angular_rate_rad_s,
-                REST_ANGULAR_RATE,
-            ),
-            (
-                "rest_force_residual",
-                self.rest_force_residual,
-                REST_FORCE_RESIDUAL,
-            ),
-            ("rest_hold", self.rest_hold_s, REST_HOLD),
-            ("max_time", self.max_time_s, MAX_TIME),
-            ("reel_speed", self.reel_speed_m_s, REEL_SPEED),
-            ("swing_speed", self.swing_speed_rad_s, SWING_SPEED),
-            ("time_step_safety", self.time_step_safety, TIME_STEP_SAFETY),
-        ];
-        for (key, v, range) in fields {
-            range.check(v).map_err(|e| (key, e))?;
-        }
-        Ok(())
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -140,7 +140,7 @@ fn a_huge_a_deep_or_an_endless_rig_file_is_refused_at_once() {
     std::fs::write(&big, format!("# {}\n", "x".repeat(2 << 20))).expect("write");
     let stiff = dir.path().join("stiff.yaml");
     let rig =
-        dragline::rig::REFERENCE_RIG_YAML.replacen("ea_static: 88964.432", "ea_static: 1e300", 1);
+        dragline::rig::REFERENCE_RIG_YAML.replacen("ea_static: 88964.432", "ea_static: 1e11", 1);
     assert_ne!(
         rig,
         dragline::rig::REFERENCE_RIG_YAML,

@@ -66,9 +66,9 @@ fn settle_options_out_of_range_are_refused_naming_the_option() {
 
 #[test]
 fn a_rig_that_forces_a_sub_microsecond_step_is_refused_naming_the_element() {
-    let text = REFERENCE_RIG_YAML.replacen("ea_static: 88964.432", "ea_static: 1e300", 1);
+    let text = REFERENCE_RIG_YAML.replacen("ea_static: 88964.432", "ea_static: 1e11", 1);
     assert_ne!(text, REFERENCE_RIG_YAML);
-    let rig = parse_rig(&text).expect("the rig parses: EA is only large");
+    let rig = parse_rig(&text).expect("the rig parses: 1e11 N is at the top of EA_STATIC");
     match Simulator::with_preset_name(rig, None, &cmd(4.45)) {
         Err(e @ SimError::TimeStep { .. }) => {
             let text = e.to_string();

@@ -5,6 +5,7 @@ use super::names::segment_name;
 use super::spec::*;
 use super::yaml::{join, Child, Node};
 use crate::bounded::{read_capped, too_deep, ReadError, MAX_DEPTH};
+use crate::ranges::{self, Range};
 use nalgebra::Matrix3;
 use serde_yaml_ng::Value;
 
@@ -126,7 +127,7 @@ pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
         Some(c) => c.node().str()?.to_string(),
         None => "unnamed rig".to_string(),
     };
-    let gravity_m_s2 = root.req("gravity")?.node().positive()?;
+    let gravity_m_s2 = root.req("gravity")?.node().within(&ranges::GRAVITY)?;
     let machine = parse_machine(&root.req("machine")?)?;
     let bodies = parse_bodies(&root.req("bodies")?)?;
     let ropes = parse_ropes(&root.req("ropes")?, &machine, &bodies)?;
@@ -220,11 +221,11 @@ fn parse_machine(m: &Child) -> Result<MachineSpec, RigError> {
     let mut drag = None;
     for (key, c) in node.entries()? {
         match key.as_str() {
-            "hoist_reel_offset" => hoist = Some(c.node().non_negative()?),
-            "drag_reel_offset" => drag = Some(c.node().non_negative()?),
+            "hoist_reel_offset" => hoist = Some(c.node().within(&ranges::REEL_OFFSET)?),
+            "drag_reel_offset" => drag = Some(c.node().within(&ranges::REEL_OFFSET)?),
             _ => points.push(MachinePoint {
                 name: key,
-                position_m: c.node().vec3()?,
+                position_m: c.node().point()?,
             }),
         }
     }
@@ -273,6 +274,14 @@ fn parse_inertia(c: &Child) -> Result<Matrix3<f64>, RigError> {
             problem: "must be positive definite (every principal moment > 0)".into(),
         });
     }
+    for moment in m.symmetric_eigenvalues().iter() {
+        ranges::INERTIA
+            .check(*moment)
+            .map_err(|e| RigError::Invalid {
+                field: c.path.clone(),
+                problem: format!("has a principal moment of {e}"),
+            })?;
+    }
     Ok(m)
 }
 
@@ -280,14 +289,14 @@ fn parse_bodies(b: &Child) -> Result<Vec<BodySpec>, RigError> {
     let mut out = Vec::new();
     for (name, c) in b.node().entries()? {
         let n = c.node();
-        let mass_kg = n.req("mass")?.node().positive()?;
-        let cg_m = n.req("cg")?.node().vec3()?;
+        let mass_kg = n.req("mass")?.node().within(&ranges::BODY_MASS)?;
+        let cg_m = n.req("cg")?.node().point()?;
         let inertia_kg_m2 = parse_inertia(&n.req("inertia")?)?;
         let mut points = Vec::new();
         for (pname, pc) in n.req("points")?.node().entries()? {
             points.push(BodyPoint {
                 name: pname,
-                position_m: pc.node().vec3()?,
+                position_m: pc.node().point()?,
             });
         }
         out.push(BodySpec {
@@ -418,7 +427,7 @@ fn parse_ropes(
             RopeLength::Reeled { reel }
         } else {
             RopeLength::Fixed {
-                length_m: length_child.node().positive()?,
+                length_m: length_child.node().within(&ranges::ROPE_LENGTH)?,
             }
         };
         let via = match n.opt("via")? {
@@ -474,11 +483,20 @@ fn parse_ropes(
             to,
             via,
             particles,
-            mass_per_length_kg_m: n.req("mass_per_length")?.node().positive()?,
+            mass_per_length_kg_m: n
+                .req("mass_per_length")?
+                .node()
+                .within(&ranges::MASS_PER_LENGTH)?,
             length,
-            ea_static_n: n.req("ea_static")?.node().positive()?,
-            ea_dynamic_arm_n: n.req("ea_dynamic_arm")?.node().non_negative()?,
-            relaxation_time_s: n.req("relaxation_time")?.node().positive()?,
+            ea_static_n: n.req("ea_static")?.node().within(&ranges::EA_STATIC)?,
+            ea_dynamic_arm_n: n
+                .req("ea_dynamic_arm")?
+                .node()
+                .within(&ranges::EA_DYNAMIC_ARM)?,
+            relaxation_time_s: n
+                .req("relaxation_time")?
+                .node()
+                .within(&ranges::RELAXATION_TIME)?,
         });
     }
     Ok(out)
@@ -580,19 +598,19 @@ fn parse_law(n: &Node, force: bool) -> Result<LoadLaw, RigError> {
             "angular_crossing_time",
         )
     };
-    let get = |k: &str, default: f64| -> Result<f64, RigError> {
+    let get = |k: &str, default: f64, range: &Range| -> Result<f64, RigError> {
         match n.opt(k)? {
-            Some(c) => c.node().non_negative(),
+            Some(c) => c.node().within(range),
             None => Ok(default),
         }
     };
     let law = LoadLaw {
-        rate_per_s: get(rate, 0.0)?,
-        factor: get(f, 0.0)?,
-        min: get(mn, 0.0)?,
-        max: get(mx, f64::INFINITY)?,
-        crossing_rate_per_s: get(cross, 0.0)?,
-        crossing_time_s: get(cross_t, 0.0)?,
+        rate_per_s: get(rate, 0.0, &ranges::DAMPING_RATE)?,
+        factor: get(f, 0.0, &ranges::DAMPING_FACTOR)?,
+        min: get(mn, 0.0, &ranges::DAMPING_CAP)?,
+        max: get(mx, f64::INFINITY, &ranges::DAMPING_CAP)?,
+        crossing_rate_per_s: get(cross, 0.0, &ranges::DAMPING_RATE)?,
+        crossing_time_s: get(cross_t, 0.0, &ranges::DAMPING_TIME)?,
     };
     if law.crossing_rate_per_s > 0.0 && law.crossing_time_s <= 0.0 {
         return Err(RigError::Invalid {
@@ -641,9 +659,9 @@ fn parse_presets(
                 "time_factor" => {
                     let t = mc.node();
                     time = (
-                        t.req("ramp_up")?.node().non_negative()?,
-                        t.req("ramp_down")?.node().non_negative()?,
-                        t.req("while_moving")?.node().non_negative()?,
+                        t.req("ramp_up")?.node().within(&ranges::DAMPING_TIME)?,
+                        t.req("ramp_down")?.node().within(&ranges::DAMPING_TIME)?,
+                        t.req("while_moving")?.node().within(&ranges::FRACTION)?,
                     );
                     if let Some(c) = t.opt("ramp_down_shape")? {
                         ramp_down_shape = match c.node().str()? {
@@ -720,7 +738,7 @@ fn parse_presets(
 fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
     let n = l.node();
     let hoist_child = n.req("hoist_length")?;
-    let hoist = hoist_child.node().range()?;
+    let hoist = hoist_child.node().range(&ranges::ROPE_LENGTH)?;
     if hoist[0] <= machine.hoist_reel_offset_m {
         return Err(RigError::Invalid {
             field: hoist_child.path.clone(),
@@ -731,7 +749,7 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
         });
     }
     let drag_child = n.req("drag_length")?;
-    let drag = drag_child.node().range()?;
+    let drag = drag_child.node().range(&ranges::ROPE_LENGTH)?;
     if drag[0] <= machine.drag_reel_offset_m {
         return Err(RigError::Invalid {
             field: drag_child.path.clone(),
@@ -742,12 +760,12 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
         });
     }
     let az = match n.opt("boom_azimuth")? {
-        Some(c) => c.node().range()?,
+        Some(c) => c.node().range(&ranges::AZIMUTH_LIMIT)?,
         None => [-std::f64::consts::PI, std::f64::consts::PI],
     };
-    let opt = |k: &str, d: f64| -> Result<f64, RigError> {
+    let opt = |k: &str, d: f64, range: &Range| -> Result<f64, RigError> {
         match n.opt(k)? {
-            Some(c) => c.node().f64(),
+            Some(c) => c.node().within(range),
             None => Ok(d),
         }
     };
@@ -755,10 +773,10 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
         hoist_length_m: hoist,
         drag_length_m: drag,
         boom_azimuth_rad: az,
-        ground_z_m: opt("ground_z", 0.0)?,
-        min_hoist_tension_fraction: opt("min_hoist_tension_fraction", 0.01)?,
+        ground_z_m: opt("ground_z", 0.0, &ranges::COORDINATE)?,
+        min_hoist_tension_fraction: opt("min_hoist_tension_fraction", 0.01, &ranges::FRACTION)?,
         max_payload_kg: match n.opt("max_payload")? {
-            Some(c) => c.node().non_negative()?,
+            Some(c) => c.node().within(&ranges::PAYLOAD_MASS)?,
             None => 0.0,
         },
     })
@@ -802,7 +820,7 @@ fn parse_settle(s: Option<Child>) -> Result<SettleSpec, RigError> {
 /// Parse a payload mapping `{mass: kg, cg: [x, y, z]}` (bucket frame, m).
 pub fn parse_payload(n: &Node, limits: &Limits) -> Result<Payload, RigError> {
     let mass_child = n.req("mass")?;
-    let mass_kg = mass_child.node().non_negative()?;
+    let mass_kg = mass_child.node().within(&ranges::PAYLOAD_MASS)?;
     if mass_kg > limits.max_payload_kg {
         return Err(RigError::Invalid {
             field: mass_child.path.clone(),
@@ -814,6 +832,6 @@ pub fn parse_payload(n: &Node, limits: &Limits) -> Result<Payload, RigError> {
     }
     Ok(Payload {
         mass_kg,
-        cg_m: n.req("cg")?.node().vec3()?,
+        cg_m: n.req("cg")?.node().point()?,
     })
 }

@@ -2,6 +2,10 @@
 //!
 //! A `RigSpec` is plain data: it is what a rig file says, checked. `model::System` is built from it.
 
+use crate::ranges::{
+    OutOfRange, Range, MAX_TIME, REEL_SPEED, REST_ANGULAR_RATE, REST_FORCE_RESIDUAL, REST_HOLD,
+    REST_SPEED, SWING_SPEED, TIME_STEP_SAFETY,
+};
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
@@ -249,6 +253,34 @@ pub struct SettleSpec {
     pub swing_speed_rad_s: f64,
     /// RK4 step as a fraction of its stability limit for the stiffest element.
     pub time_step_safety: f64,
+}
+
+impl SettleSpec {
+    /// Each field checked against its range; the error names the field (its rig-file key).
+    pub fn check(&self) -> Result<(), (&'static str, OutOfRange)> {
+        let fields: [(&'static str, f64, Range); 8] = [
+            ("rest_speed", self.rest_speed_m_s, REST_SPEED),
+            (
+                "rest_angular_rate",
+                self.rest_angular_rate_rad_s,
+                REST_ANGULAR_RATE,
+            ),
+            (
+                "rest_force_residual",
+                self.rest_force_residual,
+                REST_FORCE_RESIDUAL,
+            ),
+            ("rest_hold", self.rest_hold_s, REST_HOLD),
+            ("max_time", self.max_time_s, MAX_TIME),
+            ("reel_speed", self.reel_speed_m_s, REEL_SPEED),
+            ("swing_speed", self.swing_speed_rad_s, SWING_SPEED),
+            ("time_step_safety", self.time_step_safety, TIME_STEP_SAFETY),
+        ];
+        for (key, v, range) in fields {
+            range.check(v).map_err(|e| (key, e))?;
+        }
+        Ok(())
+    }
 }
 
 /// A payload carried in the bucket: a point mass at a bucket-frame position.

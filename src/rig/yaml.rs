@@ -3,6 +3,7 @@
 
 use super::error::RigError;
 use super::spec::Vec3;
+use crate::ranges::Range;
 use serde_yaml_ng::Value;
 
 /// A YAML value with the path it was reached by.
@@ -62,6 +63,14 @@ fn describe(v: &Value) -> String {
 }
 
 /// Join a parent path and a key.
+/// `x` if it is in `range`, else the error naming `field`, the range and its reason.
+fn in_range(field: String, x: f64, range: &Range) -> Result<f64, RigError> {
+    range.check(x).map_err(|e| RigError::Invalid {
+        field,
+        problem: format!("= {e}"),
+    })
+}
+
 pub fn join(path: &str, key: &str) -> String {
     if path.is_empty() {
         key.to_string()
@@ -180,26 +189,10 @@ impl<'a> Node<'a> {
         Ok(x)
     }
 
-    pub fn positive(&self) -> Result<f64, RigError> {
+    /// A number in `range` (`crate::ranges`); the error states the range and its reason.
+    pub fn within(&self, range: &Range) -> Result<f64, RigError> {
         let x = self.f64()?;
-        if x <= 0.0 {
-            return Err(RigError::Invalid {
-                field: self.path.to_string(),
-                problem: format!("must be positive, found {x}"),
-            });
-        }
-        Ok(x)
-    }
-
-    pub fn non_negative(&self) -> Result<f64, RigError> {
-        let x = self.f64()?;
-        if x < 0.0 {
-            return Err(RigError::Invalid {
-                field: self.path.to_string(),
-                problem: format!("must not be negative, found {x}"),
-            });
-        }
-        Ok(x)
+        in_range(self.path.to_string(), x, range)
     }
 
     pub fn usize(&self) -> Result<usize, RigError> {
@@ -255,14 +248,24 @@ impl<'a> Node<'a> {
             .collect()
     }
 
-    pub fn vec3(&self) -> Result<Vec3, RigError> {
-        let v = self.numbers(3)?;
+    /// A list of exactly `n` numbers, each in `range`.
+    fn numbers_within(&self, n: usize, range: &Range) -> Result<Vec<f64>, RigError> {
+        let v = self.numbers(n)?;
+        for (i, x) in v.iter().enumerate() {
+            in_range(format!("{}[{i}]", self.path), *x, range)?;
+        }
+        Ok(v)
+    }
+
+    /// A point (m), each coordinate in [`crate::ranges::COORDINATE`].
+    pub fn point(&self) -> Result<Vec3, RigError> {
+        let v = self.numbers_within(3, &crate::ranges::COORDINATE)?;
         Ok(Vec3::new(v[0], v[1], v[2]))
     }
 
-    /// A `[min, max]` pair with min < max.
-    pub fn range(&self) -> Result<[f64; 2], RigError> {
-        let v = self.numbers(2)?;
+    /// A `[min, max]` pair with min < max, both in `range`.
+    pub fn range(&self, range: &Range) -> Result<[f64; 2], RigError> {
+        let v = self.numbers_within(2, range)?;
         if v[0] >= v[1] {
             return Err(RigError::Invalid {
                 field: self.path.to_string(),
