@@ -139,7 +139,12 @@ pub const MAX_TIME: Range = Range {
     zero_off: false,
 };
 
-/// `settle.max_wall` (s, a node parameter): wall time after which a settle is stopped.
+/// The default wall-clock budget of one settle (s): the node's `settle.max_wall` and
+/// `dragline settle --max-wall`. The reference rig's slowest cold settle takes about 10 s.
+pub const DEFAULT_MAX_WALL_S: f64 = 120.0;
+
+/// `settle.max_wall` (s, a node parameter; `dragline settle --max-wall`): wall time after
+/// which a settle is stopped, not converged.
 pub const MAX_WALL: Range = Range {
     lo: 0.1,
     hi: 3600.0,
@@ -392,7 +397,7 @@ pub const ALL: &[(&str, Range)] = &[
     ("settle.rest_force_residual", REST_FORCE_RESIDUAL),
     ("settle.rest_hold", REST_HOLD),
     ("settle.max_time", MAX_TIME),
-    ("settle.max_wall (node)", MAX_WALL),
+    ("settle.max_wall (node), settle --max-wall", MAX_WALL),
     ("settle.reel_speed", REEL_SPEED),
     ("settle.swing_speed", SWING_SPEED),
     ("settle.time_step_safety", TIME_STEP_SAFETY),

@@ -228,7 +228,46 @@ const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
         &["0 or [0.001, 10] s"]),
     (&["--hoist", "8", "--drag", "4.6", "--max-time", "1e9"], "--max-time",
         &["1e9 s", "[0.001, 3600] s"]),
+    (&["--hoist", "8", "--drag", "4.6", "--max-wall", "0.001"], "--max-wall",
+        &["0.001 s", "[0.1, 3600] s"]),
+    (&["--hoist", "8", "--drag", "4.6", "--max-wall", "NaN"], "--max-wall", &["NaN s"]),
 ];
+
+/// A settle past its wall-clock budget stops there: exit 4 (not converged), the report says
+/// over budget and why, and the run ends near the budget, not at the settle's natural end
+/// (a cold settle of the reference rig takes about 2 s of wall time here).
+#[test]
+fn a_settle_past_its_wall_budget_stops_not_converged_over_budget() {
+    let started = std::time::Instant::now();
+    let out = settle(&[&GOOD[..], &["--max-wall", "0.1", "--json"]].concat());
+    let wall = started.elapsed();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{stderr}");
+    assert!(
+        stderr.contains("OverBudget") && stderr.contains("by --max-wall 0.1 s"),
+        "{stderr}"
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(doc["status"], "not_converged");
+    assert_eq!(doc["equilibrium"]["report"]["outcome"], "over_budget");
+    assert_eq!(doc["equilibrium"]["report"]["converged"], false);
+    let engine_wall = doc["equilibrium"]["report"]["wall_time_s"]
+        .as_f64()
+        .expect("wall time");
+    // The budget is checked every 1024 RK4 steps (about 25 ms here).
+    assert!(
+        (0.1..0.5).contains(&engine_wall),
+        "engine wall {engine_wall} s"
+    );
+    assert!(wall.as_secs_f64() < 5.0, "the process took {wall:?}");
+    // The same settle with the default budget converges: the budget, not the rig, stopped it.
+    let out = settle(&GOOD);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
 
 #[test]
 fn bad_command_values_are_refused_with_one_line_naming_the_flag() {

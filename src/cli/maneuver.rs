@@ -65,7 +65,10 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
         (paper_duration_s() * 100.0).round() as u64,
         "maneuver {bar:30} {msg}, ~{eta} left",
     );
-    let first = sim.settle_with(&|t_s| progress.message(format!("settling the start: {t_s:.2} s")));
+    let first = sim.settle_with(&|t_s| {
+        progress.message(format!("settling the start: {t_s:.2} s"));
+        true
+    });
     if !first.converged {
         return Err(Failure::not_converged(format!(
             "the initial state did not settle: {:?}",

@@ -5,8 +5,9 @@ use super::progress::Progress;
 use super::units::{angle_arg, length_arg, Typed};
 use super::Failure;
 use clap::Args;
+use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MAX_STEPS, MAX_WALL};
 use dragline::rig::{ArtificialPreset, RigSpec};
-use dragline::settle::{Command, Equilibrium, Method, RestCheck, Simulator};
+use dragline::settle::{Command, Equilibrium, Method, Outcome, RestCheck, Simulator};
 use dragline::statics::StaticOptions;
 use serde::Serialize;
 use std::time::Instant;
@@ -33,6 +34,10 @@ pub struct SettleArgs {
     /// equilibrium directly (Newton), then certify it at rest (balanced and stable).
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Dynamic)]
     pub method: Method,
+    /// Stop a settle that has not come to rest after this much wall time (s): reported not
+    /// converged, over budget [node: settle.max_wall].
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_MAX_WALL_S)]
+    pub max_wall: f64,
 }
 
 /// The JSON document `dragline settle --json` prints.
@@ -47,18 +52,22 @@ pub struct SettleOutput<'a> {
     pub equilibrium: &'a Equilibrium,
 }
 
-/// Settle one command from a cold start, a spinner with the simulated time on a terminal;
-/// report wall time.
+/// Settle one command from a cold start, a spinner with the simulated time on a terminal,
+/// stopped after `max_wall_s` of wall time; report wall time.
 fn solve(
     rig: RigSpec,
     preset: ArtificialPreset,
     cmd: &Command,
     method: Method,
+    max_wall_s: f64,
 ) -> Result<Equilibrium, Failure> {
     let t0 = Instant::now();
     let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
     let progress = Progress::spinner("settle {spinner} {msg}  wall {elapsed}");
-    let tick = |t_s: f64| progress.message(format!("{t_s:.2} s simulated"));
+    let tick = |t_s: f64| {
+        progress.message(format!("{t_s:.2} s simulated"));
+        t0.elapsed().as_secs_f64() <= max_wall_s
+    };
     match method {
         Method::Dynamic => sim.settle_with(&tick),
         Method::Static => {
@@ -67,6 +76,7 @@ fn solve(
     };
     progress.clear();
     let mut eq = sim.equilibrium();
+    eq.report.stopped();
     eq.report.wall_time_s = t0.elapsed().as_secs_f64();
     Ok(eq)
 }
@@ -87,13 +97,25 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
     };
     cmd.validate(&rig.limits)
         .map_err(|e| Failure::input(typed.refused(&e)))?;
+    let max_wall_s = MAX_WALL
+        .check(a.max_wall)
+        .map_err(|e| Failure::input(format!("--max-wall {e}")))?;
     let rig_name = rig.name.clone();
-    let eq = solve(rig, preset, &cmd, a.method)?;
+    let eq = solve(rig, preset, &cmd, a.method, max_wall_s)?;
     let (status, message, failure) = if !eq.report.converged {
-        let m = format!(
+        let mut m = format!(
             "the settle did not converge ({:?} after {:.2} s simulated; final speed {:.2e} m/s, residual {:.2e} of weight): the pose below is NOT an equilibrium",
             eq.report.outcome, eq.report.simulated_time_s, eq.report.motion.max_speed_m_s, eq.report.motion.force_residual
         );
+        if eq.report.outcome == Outcome::OverBudget {
+            m += &format!(
+                "; stopped at {:.2} s of wall time and {} RK4 steps, by --max-wall {} s or the \
+                 budget of {MAX_STEPS} steps (raise --max-wall, or try --method static)",
+                eq.report.wall_time_s,
+                eq.report.steps,
+                show(max_wall_s)
+            );
+        }
         (
             "not_converged",
             Some(m.clone()),

@@ -594,7 +594,7 @@ impl Settings {
             settle: rig.settle,
             rig,
             preset: String::new(),
-            max_wall_s: 120.0,
+            max_wall_s: ranges::DEFAULT_MAX_WALL_S,
             transient_rate_hz: 20.0,
             tf_rate_hz: 10.0,
             world_frame: "world".into(),

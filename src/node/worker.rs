@@ -532,11 +532,8 @@ impl Loop {
         };
         let mut eq = self.engine.equilibrium();
         eq.report.wall_time_s = a.started.elapsed().as_secs_f64();
-        if eq.report.outcome == Outcome::InProgress {
-            // Stopped by the wall-clock budget, not by the engine.
-            eq.report.outcome = Outcome::OverBudget;
-            eq.report.converged = false;
-        }
+        // Stopped by the wall-clock budget, if the engine was not done.
+        eq.report.stopped();
         if let Some(u) = eq.unreachable.take() {
             let rejection = Rejection::Unreachable {
                 command: eq.command,

@@ -25,7 +25,8 @@ pub enum Outcome {
     Timeout,
     /// The state became non-finite; it was rolled back to the last good state.
     Diverged,
-    /// Not at rest within the step budget ([`MAX_STEPS`], or [`Simulator::set_step_budget`]).
+    /// Not at rest within the step budget ([`MAX_STEPS`], or [`Simulator::set_step_budget`]),
+    /// or within its caller's wall-clock budget ([`SettleReport::stopped`]).
     OverBudget,
     /// Still settling (a report of a settle in progress).
     InProgress,
@@ -58,6 +59,17 @@ pub struct SettleReport {
     /// certified it: balanced and stable. A refused one is kept too; the dynamic settle then
     /// carried on from the state before the solve and its rest hold accepted the answer.
     pub certificate: Option<Certificate>,
+}
+
+impl SettleReport {
+    /// A settle its caller stopped before the engine was done (a wall-clock budget): over
+    /// budget and not converged. A finished report is left as it is.
+    pub fn stopped(&mut self) {
+        if self.outcome == Outcome::InProgress {
+            self.outcome = Outcome::OverBudget;
+            self.converged = false;
+        }
+    }
 }
 
 /// How the static method confirms a solved state at rest before reporting it.
@@ -473,15 +485,17 @@ impl Simulator {
 
     /// Step until rest, timeout or divergence.
     pub fn settle(&mut self) -> SettleReport {
-        self.settle_with(&|_| {})
+        self.settle_with(&|_| true)
     }
 
     /// [`Simulator::settle`], calling `progress` with the simulated time since the command (s)
-    /// every [`PROGRESS_EVERY`] steps (for a caller that shows progress).
-    pub fn settle_with(&mut self, progress: &dyn Fn(f64)) -> SettleReport {
+    /// every [`PROGRESS_EVERY`] steps (for a caller that shows progress or keeps a wall-clock
+    /// budget): it returns whether to go on. Stopped by it, the report is
+    /// [`Outcome::InProgress`] (see [`SettleReport::stopped`]).
+    pub fn settle_with(&mut self, progress: &dyn Fn(f64) -> bool) -> SettleReport {
         while !self.done() && self.step() {
-            if self.steps % PROGRESS_EVERY == 0 {
-                progress(self.elapsed());
+            if self.steps % PROGRESS_EVERY == 0 && !progress(self.elapsed()) {
+                break;
             }
         }
         self.report()
@@ -498,7 +512,7 @@ impl Simulator {
 
     /// [`Simulator::settle_static`] with the rest confirmed as `check` says.
     pub fn settle_static_with(&mut self, opts: &StaticOptions, check: RestCheck) -> SettleReport {
-        self.settle_static_reporting(opts, check, &|_| {})
+        self.settle_static_reporting(opts, check, &|_| true)
     }
 
     /// [`Simulator::settle_static_with`], calling `progress` as [`Simulator::settle_with`] does
@@ -507,7 +521,7 @@ impl Simulator {
         &mut self,
         opts: &StaticOptions,
         check: RestCheck,
-        progress: &dyn Fn(f64),
+        progress: &dyn Fn(f64) -> bool,
     ) -> SettleReport {
         self.place_static_with(opts, check);
         self.settle_with(progress)
@@ -798,7 +812,10 @@ mod tests {
         let cmd = crate::settle::maneuver::paper_start();
         let mut sim = Simulator::new(rig, preset, &cmd).expect("the paper's start");
         let seen = std::cell::RefCell::new(Vec::new());
-        let report = sim.settle_with(&|t| seen.borrow_mut().push(t));
+        let report = sim.settle_with(&|t| {
+            seen.borrow_mut().push(t);
+            true
+        });
         let seen = seen.into_inner();
         assert!(report.converged, "{:?}", report.outcome);
         assert_eq!(
@@ -812,5 +829,28 @@ mod tests {
                 .is_some_and(|t| *t > 0.0 && *t <= report.simulated_time_s),
             "{seen:?}"
         );
+    }
+
+    #[test]
+    fn a_settle_its_caller_stops_is_over_budget_not_converged() {
+        let rig = crate::rig::reference_rig();
+        let preset = find_preset(&rig, None).expect("default preset");
+        let cmd = crate::settle::maneuver::paper_start();
+        let mut sim = Simulator::new(rig, preset, &cmd).expect("the paper's start");
+        let calls = std::cell::Cell::new(0);
+        let mut report = sim.settle_with(&|_| {
+            calls.set(calls.get() + 1);
+            calls.get() < 3
+        });
+        assert_eq!(report.outcome, Outcome::InProgress);
+        assert_eq!(report.steps, 3 * PROGRESS_EVERY);
+        report.stopped();
+        assert_eq!(report.outcome, Outcome::OverBudget);
+        assert!(!report.converged);
+        // A finished settle is left as it is.
+        let mut done = sim.settle();
+        assert!(done.converged, "{:?}", done.outcome);
+        done.stopped();
+        assert_eq!(done.outcome, Outcome::Rest);
     }
 }
