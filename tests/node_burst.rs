@@ -2,7 +2,9 @@
 //! wins), so the node ends at the last command's equilibrium within about its normal settle
 //! time, publishes one answer for the burst rather than a queue of them, its memory (VmRSS)
 //! stays flat from one burst to the next, `~/transient` and `/tf` keep to their rates (20 Hz
-//! by default) however fast commands come, and nothing crashes.
+//! by default) however fast commands come, and nothing crashes. With the static engine, which
+//! answers a command in milliseconds, a burst gives hundreds of answers, and `/tf` still keeps
+//! to its rate, the newest frames sent last.
 //!
 //! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
 #![cfg(all(feature = "cli", feature = "node"))]
@@ -156,6 +158,104 @@ async fn a_burst_of_1000_commands_ends_at_the_last_one() {
         "VmRSS grew from {} kB to {} kB in the first burst",
         rss[0],
         rss[1]
+    );
+    assert!(!node.stderr_text().contains("panicked"));
+}
+
+/// The static engine answers each command of a burst in milliseconds, so answers come at
+/// tens of hertz; every `/tf` passes one gate at the higher of `transient_rate` and `tf_rate`
+/// (5 Hz and 2 Hz here), and the gate holds back the newest frames rather than
+/// dropping them: the last `/tf` is the last answer's pose. (Before the gate: one `/tf` per
+/// answer, 500 to 800 Hz in the storm.)
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn with_the_static_engine_a_burst_of_answers_keeps_tf_to_its_rate() {
+    if !preflight("node_burst", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 89;
+    // A 5 Hz gate (transient_rate 5 Hz, tf_rate 2 Hz), well below the answer rate.
+    let args = [
+        "--ros-args",
+        "-p",
+        "engine:=static",
+        "-p",
+        "transient_rate:=5.0",
+        "-p",
+        "tf_rate:=2.0",
+    ];
+    let node = NodeProcess::start(domain, &args);
+    let mut peer = Peer::new(domain, "tf_burster");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    wait_for(&state, T, |s| s.report.converged)
+        .await
+        .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
+    let command = peer.publisher::<CommandMsg>("/dragline/command");
+    let tf = peer.subscription::<TFMessage>("/tf", STREAM_QOS);
+    peer.publish_matched(&command, cmd(ft(14.6)), T).await;
+    wait_for(&state, T, |s| near(s.command.drag_length, ft(14.6)))
+        .await
+        .expect("a first command answered");
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    drain(&tf);
+    drain(&state);
+
+    let last = 4.38;
+    let began = Instant::now();
+    burst(&peer, &command, last).await;
+    let mut answers = Vec::new();
+    let mut tfs = Vec::new();
+    let end = Instant::now() + Duration::from_secs(20);
+    while Instant::now() < end {
+        answers.extend(drain(&state));
+        tfs.extend(drain(&tf));
+        if answers.iter().any(|s| near(s.command.drag_length, last)) {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    // The gate's last held-back /tf goes out within one 200 ms gap of the last answer.
+    tokio::time::sleep(Duration::from_millis(400)).await;
+    tfs.extend(drain(&tf));
+    let window = began.elapsed().as_secs_f64();
+    eprintln!(
+        "static burst: {} answers, {} /tf in {window:.2} s",
+        answers.len(),
+        tfs.len()
+    );
+    let fin = answers
+        .iter()
+        .rev()
+        .find(|s| near(s.command.drag_length, last))
+        .unwrap_or_else(|| panic!("the last command unanswered:\n{}", node.stderr_text()));
+    assert!(fin.report.converged, "{}", fin.report.message);
+    // Many answers: the burst really did outrun the /tf rate (else this test shows nothing).
+    let allowed = 5.0 * window + 2.0;
+    assert!(
+        answers.len() as f64 >= 2.0 * allowed,
+        "only {} answers in {window:.2} s: the static engine answers a burst at tens of hertz",
+        answers.len()
+    );
+    assert!(
+        (tfs.len() as f64) <= allowed,
+        "{} /tf in {window:.2} s: more than the 5 Hz gate allows",
+        tfs.len()
+    );
+    // The newest frames were not dropped: the last /tf is the final answer's bucket.
+    let bucket = tfs
+        .last()
+        .and_then(|m| {
+            m.transforms
+                .iter()
+                .find(|t| t.child_frame_id.ends_with("bucket"))
+        })
+        .expect("a /tf with the bucket frame");
+    let p = &fin.bucket_pose.position;
+    let t = &bucket.transform.translation;
+    let gap = ((t.x - p.x).powi(2) + (t.y - p.y).powi(2) + (t.z - p.z).powi(2)).sqrt();
+    assert!(
+        gap < 1e-9,
+        "last /tf bucket is {gap} m from the last answer's"
     );
     assert!(!node.stderr_text().contains("panicked"));
 }

@@ -11,7 +11,9 @@
 //!   (state, file, counts, drops), on every change (at most every 100 ms while retargeting) and
 //!   once a second;
 //! - recorder problems (queue full, unwritable directory, full disk): one `/rosout` line each;
-//! - `/tf` again at the `tf_rate` parameter, so tf listeners keep the frames.
+//! - `/tf` again at the `tf_rate` parameter, so tf listeners keep the frames;
+//! - every `/tf` through one gate, at most at the higher of the two rates: under a burst of
+//!   answers the newest frames wait for the gate rather than going out at the command rate.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -40,6 +42,10 @@ const DIAGNOSTICS_PERIOD: Duration = Duration::from_secs(1);
 /// ... and not more often than this for routine changes (retargets in a burst).
 const DIAGNOSTICS_MIN_GAP: Duration = Duration::from_millis(100);
 
+/// The least time between two `/tf` messages when `transient_rate` and `tf_rate` are both 0
+/// (then `/tf` goes out only when the frames change, and no faster than this).
+const TF_MIN_GAP_OFF: Duration = Duration::from_millis(100);
+
 /// The node's publishers and the little state it keeps about what it published.
 pub struct Outputs {
     node_name: String,
@@ -64,6 +70,8 @@ pub struct Outputs {
     diag_dirty: bool,
     last_tf: Option<TFMessage>,
     last_tf_sent: Instant,
+    /// The newest `/tf` held back by the rate gate ([`Outputs::send_tf`]), sent when it opens.
+    pending_tf: Option<TFMessage>,
     /// Settled answers published (for logs and tests).
     pub settled_count: u64,
 }
@@ -142,6 +150,7 @@ impl Outputs {
             diag_dirty: true,
             last_tf: None,
             last_tf_sent: Instant::now(),
+            pending_tf: None,
             settled_count: 0,
         })
     }
@@ -151,19 +160,12 @@ impl Outputs {
         &self.rosout
     }
 
-    /// When the next timed publication is due (`/tf` re-send or diagnostics).
+    /// When the next timed publication is due (a held-back or re-sent `/tf`, or diagnostics).
     pub fn next_deadline(&self) -> Instant {
-        let diag = match self.diag_sent {
-            None => Instant::now(),
-            Some(t) if self.diag_dirty => t + DIAGNOSTICS_MIN_GAP,
-            Some(t) => t + DIAGNOSTICS_PERIOD,
-        };
-        match (
-            &self.last_tf,
-            period(with(&self.settings, |s| s.tf_rate_hz)),
-        ) {
-            (Some(_), Some(p)) => diag.min(self.last_tf_sent + p),
-            _ => diag,
+        let diag = self.next_diag_due();
+        match self.next_tf_due() {
+            Some(tf) => diag.min(tf),
+            None => diag,
         }
     }
 
@@ -172,19 +174,55 @@ impl Outputs {
     pub async fn on_timer(&mut self) {
         self.watch_recorder().await;
         let now = Instant::now();
-        let due = period(with(&self.settings, |s| s.tf_rate_hz)).map(|p| self.last_tf_sent + p);
-        if due.is_some_and(|due| now >= due) {
-            if let Some(mut tf) = self.last_tf.clone() {
-                let stamp = Time::now();
-                for t in &mut tf.transforms {
-                    t.header.stamp = stamp;
-                }
+        if self.next_tf_due().is_some_and(|due| now >= due) {
+            let tf = match self.pending_tf.take() {
+                Some(tf) => Some(tf),
+                None => self.last_tf.clone().map(|mut tf| {
+                    let stamp = Time::now();
+                    for t in &mut tf.transforms {
+                        t.header.stamp = stamp;
+                    }
+                    tf
+                }),
+            };
+            if let Some(tf) = tf {
                 self.tf.publish(tf).await;
                 self.last_tf_sent = now;
             }
         }
         if now >= self.next_diag_due() {
             self.send_diagnostics().await;
+        }
+    }
+
+    /// The least time between two `/tf` messages: the period of the higher of `transient_rate`
+    /// and `tf_rate`, so `/tf` keeps to its parameters however fast commands are answered.
+    fn tf_gap(&self) -> Duration {
+        let hz = with(&self.settings, |s| s.transient_rate_hz.max(s.tf_rate_hz));
+        period(hz).unwrap_or(TF_MIN_GAP_OFF)
+    }
+
+    /// When a `/tf` is next due: a held-back one when the gate opens, else the last
+    /// equilibrium's re-send at `tf_rate` (none if that is 0 or there is none yet).
+    fn next_tf_due(&self) -> Option<Instant> {
+        if self.pending_tf.is_some() {
+            return Some(self.last_tf_sent + self.tf_gap());
+        }
+        let resend = period(with(&self.settings, |s| s.tf_rate_hz))?;
+        self.last_tf.as_ref().map(|_| self.last_tf_sent + resend)
+    }
+
+    /// `/tf` now if the last went out at least [`Outputs::tf_gap`] ago, else held back (the
+    /// newest replacing any held before it) and sent by [`Outputs::on_timer`] when the gap
+    /// has passed: a burst of answers gives the rate's worth of `/tf`, the newest last.
+    async fn send_tf(&mut self, tf: TFMessage) {
+        let now = Instant::now();
+        if now >= self.last_tf_sent + self.tf_gap() {
+            self.pending_tf = None;
+            self.tf.publish(tf).await;
+            self.last_tf_sent = now;
+        } else {
+            self.pending_tf = Some(tf);
         }
     }
 
@@ -342,7 +380,7 @@ impl Outputs {
             stamp,
         );
         self.transient.publish(state).await;
-        self.tf.publish(publish::tf(pose, &s, stamp)).await;
+        self.send_tf(publish::tf(pose, &s, stamp)).await;
     }
 
     /// At rest: every latched topic, `/tf`, the diagnostics and a `/rosout` info line.
@@ -376,9 +414,8 @@ impl Outputs {
             }
         }
         let tf = publish::tf(pose, &s, stamp);
-        self.tf.publish(tf.clone()).await;
-        self.last_tf = Some(tf);
-        self.last_tf_sent = Instant::now();
+        self.last_tf = Some(tf.clone());
+        self.send_tf(tf).await;
         self.markers
             .publish(publish::markers(pose, &s.rig, &s, stamp))
             .await;
