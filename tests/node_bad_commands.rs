@@ -7,7 +7,9 @@
 //!
 //! A sample that does not decode as its topic's type (a peer publishing another layout under
 //! `std_msgs/msg/Float64`) is counted on `/diagnostics` (`<node>: inputs`) and logged once on
-//! `/rosout`, and the node goes on answering.
+//! `/rosout`, and the node goes on answering. A publisher that announces another type on a
+//! command topic (`std_msgs/msg/String` on a Float64 topic) has its samples refused the same
+//! way, the announced type named, rather than its bytes read as a number.
 //!
 //! A settle that runs past `settle.max_wall` of wall time is stopped and reported not converged.
 //!
@@ -285,6 +287,99 @@ async fn a_settle_past_its_wall_budget_is_stopped_not_converged() {
         (0.3..3.0).contains(&s.report.wall_time),
         "stopped after {} s",
         s.report.wall_time
+    );
+    assert!(!node.stderr_text().contains("panicked"));
+}
+
+/// `std_msgs/msg/String`'s layout, published under its own type name.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct Text {
+    data: String,
+}
+impl ros2_client::Message for Text {}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_publisher_of_another_type_is_named_and_not_read() {
+    if !preflight("node_bad_commands", false) {
+        return;
+    }
+    let _serial = serial();
+    let domain = 90;
+    let node = NodeProcess::start(domain, &["--ros-args", "-p", "engine:=static"]);
+    let mut peer = Peer::new(domain, "texter");
+    let state = peer.latched::<EquilibriumState>("/dragline/state");
+    let first = wait_for(&state, T, |s| s.report.converged)
+        .await
+        .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
+    let rosout = peer.rosout();
+    let diagnostics = peer.latched::<DiagnosticArray>("/diagnostics");
+    let qos = dragline::node::interface::COMMAND_QOS.ros2_client();
+    let topic = peer
+        .node
+        .create_topic(
+            &ros2_client::Name::parse("/dragline/drag_length_cmd").expect("name"),
+            ros2_client::MessageTypeName::new("std_msgs", "String"),
+            &qos,
+        )
+        .expect("topic");
+    let text = peer
+        .node
+        .create_publisher::<Text>(&topic, Some(qos))
+        .expect("publisher");
+    // Twelve bytes and more: each decodes as a Float64 if read as one.
+    let words = Text {
+        data: "four point four".into(),
+    };
+    peer.publish_matched(&text, words.clone(), T).await;
+    for _ in 0..3 {
+        publish(&text, words.clone()).await;
+    }
+    let counted = |d: &DiagnosticArray| {
+        d.status
+            .iter()
+            .find(|s| s.name.ends_with(": inputs"))
+            .and_then(|s| s.values.iter().find(|kv| kv.key == "last_error"))
+            .is_some_and(|kv| kv.value.contains("std_msgs::msg::dds_::String_"))
+    };
+    wait_for(&diagnostics, T, counted).await.unwrap_or_else(|| {
+        panic!(
+            "no inputs diagnostics naming the type:\n{}",
+            node.stderr_text()
+        )
+    });
+    // A good command is still answered; the text never was (no answer between).
+    let drag = peer.publisher::<Float64>("/dragline/drag_length_cmd");
+    let d = 4.3;
+    peer.publish_matched(&drag, Float64 { data: d }, T).await;
+    let s = wait_for(&state, T, |s| near(s.command.drag_length, d))
+        .await
+        .unwrap_or_else(|| panic!("no answer after the text:\n{}", node.stderr_text()));
+    assert!(s.report.converged, "{}", s.report.message);
+    let answered: Vec<f64> = drain(&state)
+        .iter()
+        .map(|s| s.command.drag_length)
+        .collect();
+    assert!(
+        answered
+            .iter()
+            .all(|x| near(*x, d) || near(*x, first.command.drag_length)),
+        "a text sample was answered as a length: {answered:?}"
+    );
+    let logs = drain(&rosout);
+    let named: Vec<&Log> = logs
+        .iter()
+        .filter(|l| {
+            l.msg
+                .contains("announced the type `std_msgs::msg::dds_::String_`")
+        })
+        .collect();
+    assert_eq!(named.len(), 1, "{logs:?}");
+    eprintln!("{}", named[0].msg);
+    assert!(
+        !logs
+            .iter()
+            .any(|l| l.msg.contains("drag_length") && l.msg.contains("outside")),
+        "the text was read as a number: {logs:?}"
     );
     assert!(!node.stderr_text().contains("panicked"));
 }

@@ -15,6 +15,7 @@ use crate::node::msgs::{Command as CommandMsg, Float64, MessageStamp, RosType};
 use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::tap::{now_ns, Direction, TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
+use crate::node::writer_types::WriterTypes;
 use crate::settle::CommandUpdate;
 
 /// A message type that carries a command update.
@@ -65,12 +66,14 @@ pub struct CommandInput<M: CommandMessage> {
     kind: InputKind,
     topic: TapTopic,
     source: Arc<str>,
+    writers: WriterTypes,
 }
 
 impl<M: CommandMessage + 'static> CommandInput<M> {
     /// Subscribes to the node-relative topic `relative`.
     pub fn create(
         node: &mut ros2_client::Node,
+        participant: &rustdds::DomainParticipant,
         resolver: &NameResolver,
         relative: &str,
         kind: InputKind,
@@ -92,27 +95,36 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
             kind,
             topic: TapTopic::new::<M>(&name, COMMAND_QOS, Direction::Received),
             source: Arc::from(name.as_str()),
+            writers: WriterTypes::new(participant.clone(), M::message_type_name().dds_msg_type()),
         })
     }
 
     /// Takes messages until the task is dropped.
-    pub async fn run(self, tap: TapPoint, worker: WorkerHandle, events: mpsc::Sender<InputEvent>) {
+    pub async fn run(
+        mut self,
+        tap: TapPoint,
+        worker: WorkerHandle,
+        events: mpsc::Sender<InputEvent>,
+    ) {
         let stream = self.subscription.async_stream();
         futures::pin_mut!(stream);
         while let Some(r) = stream.next().await {
+            let malformed = |reason: String| InputEvent::Malformed {
+                source: Arc::clone(&self.source),
+                type_name: M::TYPE_NAME,
+                reason,
+            };
             let (msg, info) = match r {
                 Ok(x) => x,
                 Err(e) => {
-                    let _ = events
-                        .send(InputEvent::Malformed {
-                            source: Arc::clone(&self.source),
-                            type_name: M::TYPE_NAME,
-                            reason: e.to_string(),
-                        })
-                        .await;
+                    let _ = events.send(malformed(e.to_string())).await;
                     continue;
                 }
             };
+            if let Some(found) = self.writers.mismatch(info.publisher_gid()) {
+                let _ = events.send(malformed(self.writers.reason(&found))).await;
+                continue;
+            }
             let sent_ns = info
                 .source_timestamp()
                 .and_then(|t| u64::try_from(t.to_nanos()).ok())
@@ -139,6 +151,7 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
 /// All four command subscriptions, spawned on the runtime.
 pub fn spawn_all(
     node: &mut ros2_client::Node,
+    participant: &rustdds::DomainParticipant,
     resolver: &NameResolver,
     tap: &TapPoint,
     worker: &WorkerHandle,
@@ -150,15 +163,20 @@ pub fn spawn_all(
         (interface::DRAG_LENGTH_CMD, InputKind::Drag),
         (interface::BOOM_AZIMUTH_CMD, InputKind::Azimuth),
     ] {
-        let input = CommandInput::<Float64>::create(node, resolver, relative, kind)?;
+        let input = CommandInput::<Float64>::create(node, participant, resolver, relative, kind)?;
         tasks.push(tokio::spawn(input.run(
             tap.clone(),
             worker.clone(),
             events.clone(),
         )));
     }
-    let input =
-        CommandInput::<CommandMsg>::create(node, resolver, interface::COMMAND, InputKind::Full)?;
+    let input = CommandInput::<CommandMsg>::create(
+        node,
+        participant,
+        resolver,
+        interface::COMMAND,
+        InputKind::Full,
+    )?;
     tasks.push(tokio::spawn(input.run(
         tap.clone(),
         worker.clone(),

@@ -37,6 +37,7 @@ pub mod service;
 pub mod settings;
 pub mod tap;
 pub mod worker;
+pub mod writer_types;
 
 pub use error::NodeError;
 pub use run::NodeArgs;

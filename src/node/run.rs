@@ -226,7 +226,15 @@ pub async fn run(
     let (worker_tx, mut worker_rx) = mpsc::channel(256);
     let worker = Worker::spawn(Arc::clone(&settings), factory, worker_tx)?;
     let (input_tx, mut input_rx) = mpsc::channel(256);
-    let mut tasks = inputs::spawn_all(&mut node, &resolver, &tap, &worker.handle(), &input_tx)?;
+    let participant = context.domain_participant();
+    let mut tasks = inputs::spawn_all(
+        &mut node,
+        &participant,
+        &resolver,
+        &tap,
+        &worker.handle(),
+        &input_tx,
+    )?;
 
     let service_name = resolver.resolve_service(interface::SETTLE_SERVICE)?;
     let mapping = settings::read(&settings).service_mapping;
