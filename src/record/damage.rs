@@ -25,13 +25,19 @@ impl BagDamage {
         let mut damage = BagDamage::default();
         let mut summary_lost = None;
         let mut chunk_lost = Some(0u64);
+        // A chunk reported twice (by the info pass and the message pass) is counted once.
+        let mut chunks_counted = std::collections::BTreeSet::new();
         for w in warnings {
             if let Some(offset) = w.damage_offset_bytes() {
                 damage.offsets_bytes.push(offset);
             }
             match w {
                 BagWarning::MessagesLost { lost, .. } => summary_lost = Some(*lost),
-                BagWarning::CorruptChunk { lost_messages, .. } => {
+                BagWarning::CorruptChunk {
+                    offset_bytes,
+                    lost_messages,
+                    ..
+                } if chunks_counted.insert(*offset_bytes) => {
                     chunk_lost = chunk_lost.zip(*lost_messages).map(|(a, b)| a + b);
                 }
                 BagWarning::Skipped { .. } | BagWarning::Damaged { .. } => chunk_lost = None,
@@ -117,5 +123,17 @@ mod tests {
             "2 damaged chunks or records (at bytes 100, 900), 15 messages lost"
         );
         assert!(BagDamage::from_warnings(&[BagWarning::NoSummary]).is_empty());
+    }
+
+    #[test]
+    fn a_chunk_reported_by_two_passes_is_counted_once() {
+        let one = BagWarning::CorruptChunk {
+            offset_bytes: 4617,
+            reason: "crc".into(),
+            lost_messages: Some(40),
+        };
+        let d = BagDamage::from_warnings(&[one.clone(), one]);
+        assert_eq!(d.offsets_bytes, vec![4617]);
+        assert_eq!(d.lost_messages, Some(40));
     }
 }
