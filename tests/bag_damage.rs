@@ -187,8 +187,11 @@ impl Fixture {
         write_bag(&bag, sizes, commands_in);
         let bytes = std::fs::read(&bag).expect("read");
         let recs = records(&bytes);
-        let chunks = recs.iter().filter(|r| r.opcode == CHUNK).count();
-        assert_eq!(chunks, sizes.len(), "{recs:?}");
+        assert_eq!(message_chunks(&recs).count(), sizes.len(), "{recs:?}");
+        // Each topic's schema and channel records sit in a chunk of their own.
+        let topics = 1 + usize::from(commands_in.is_some());
+        let all = recs.iter().filter(|r| r.opcode == CHUNK).count();
+        assert_eq!(all, sizes.len() + topics, "{recs:?}");
         Fixture {
             dir: dir.path().to_path_buf(),
             _dir: dir,
@@ -198,13 +201,9 @@ impl Fixture {
         }
     }
 
+    /// The `k`th chunk that holds messages.
     fn chunk(&self, k: usize) -> Rec {
-        *self
-            .recs
-            .iter()
-            .filter(|r| r.opcode == CHUNK)
-            .nth(k)
-            .expect("chunk")
+        message_chunks(&self.recs).nth(k).expect("chunk")
     }
 
     fn first(&self, opcode: u8) -> Rec {
@@ -228,6 +227,14 @@ impl Fixture {
     fn data_end(&self) -> usize {
         self.first(DATA_END).offset
     }
+}
+
+/// The chunks that hold messages: each is followed by its message index records (a chunk of
+/// schema and channel records only has none).
+fn message_chunks(recs: &[Rec]) -> impl Iterator<Item = Rec> + '_ {
+    recs.windows(2)
+        .filter(|w| w[0].opcode == CHUNK && w[1].opcode == MESSAGE_INDEX)
+        .map(|w| w[0])
 }
 
 /// A change made to the bag's bytes.
@@ -319,7 +326,8 @@ fn every_corruption_finishes_in_time_without_a_panic() {
     );
 }
 
-/// Messages per chunk of the undamaged bag, from the summary's chunk indexes (mcap crate).
+/// Messages per chunk of the undamaged bag, from the summary's chunk indexes (mcap crate):
+/// the chunks that hold messages, not those of schema and channel records only.
 fn per_chunk_counts(bytes: &[u8]) -> Vec<(u64, usize)> {
     let summary = mcap::Summary::read(bytes)
         .expect("summary")
@@ -327,6 +335,7 @@ fn per_chunk_counts(bytes: &[u8]) -> Vec<(u64, usize)> {
     summary
         .chunk_indexes
         .iter()
+        .filter(|c| c.message_index_length > 0)
         .map(|c| {
             let n = summary
                 .stream_chunk(bytes, c)
@@ -378,13 +387,21 @@ fn one_flipped_chunk_loses_only_its_own_messages_with_or_without_the_summary() {
         let flipped = f.variant(&format!("chunk{k}.mcap"), |b| flip(b, c.offset + c.len / 2));
 
         if let Some(py) = python_chunks(&flipped) {
-            for (i, ch) in py["chunks"].as_array().expect("chunks").iter().enumerate() {
-                assert_eq!(ch["offset"], counts[i].0, "{ch}");
-                assert_eq!(ch["ok"], i != k, "python on chunk {i}: {ch}");
-                if i != k {
-                    assert_eq!(ch["messages"], counts[i].1, "{ch}");
+            let chunks = py["chunks"].as_array().expect("chunks");
+            for ch in chunks {
+                let at = ch["offset"].as_u64().expect("offset");
+                match counts.iter().position(|c| c.0 == at) {
+                    Some(i) => {
+                        assert_eq!(ch["ok"], i != k, "python on chunk {i}: {ch}");
+                        if i != k {
+                            assert_eq!(ch["messages"], counts[i].1, "{ch}");
+                        }
+                    }
+                    // A chunk of schema and channel records: intact, no messages.
+                    None => assert!(ch["ok"] == true && ch["messages"] == 0, "{ch}"),
                 }
             }
+            assert_eq!(chunks.len(), counts.len() + 1, "{py}");
         }
 
         // The summary intact: every chunk's CRC is checked anyway.
@@ -400,8 +417,9 @@ fn one_flipped_chunk_loses_only_its_own_messages_with_or_without_the_summary() {
         );
         assert_no_repeated_lines(&text);
 
-        // No summary (as after kill -9): the chunk's messages only; from chunk 1 on, since
-        // chunk 0 holds the channel records without which no message can be named.
+        // No summary (as after kill -9): the chunk's messages only, the first chunk's too:
+        // the channel records sit in a chunk of their own, so no damaged message chunk takes
+        // them with it (before, a flip in chunk 0 lost all 1,200 messages).
         let cut = f.variant(&format!("chunk{k}_cut.mcap"), |b| {
             flip(b, c.offset + c.len / 2);
             b.truncate(f.data_end());
@@ -410,9 +428,7 @@ fn one_flipped_chunk_loses_only_its_own_messages_with_or_without_the_summary() {
         println!("{text}");
         assert_damaged_chunk(code, &text, offset, lost);
         assert_no_repeated_lines(&text);
-        if k > 0 {
-            assert_eq!(messages_line(&text), (total - lost) as u64, "{text}");
-        }
+        assert_eq!(messages_line(&text), (total - lost) as u64, "{text}");
     }
 }
 
@@ -542,8 +558,9 @@ fn replay_says_the_command_messages_were_lost_to_damage() {
     );
     assert!(text.contains(&format!("at byte {}", c.offset)), "{text}");
 
-    // Without the summary the command topic's channel record was in the damaged chunk: the
-    // topic is unknown, but the refusal says the bag is damaged.
+    // Without the summary too: the command topic's channel record is in a chunk of its own,
+    // so the topic is still named, and its messages counted lost once (the reader's two
+    // passes both see the damaged chunk; it was "80 messages lost" before).
     let cut = f.variant("commands_lost_cut.mcap", |b| {
         flip(b, c.offset + c.len / 2);
         b.truncate(f.data_end());
@@ -552,10 +569,16 @@ fn replay_says_the_command_messages_were_lost_to_damage() {
     println!("{text}");
     assert_eq!(code, 2, "{text}");
     assert!(
-        text.contains("the bag is damaged (1 damaged chunk or record"),
+        text.contains(&format!("the bag lists the node's topics ({DRAG_CMD})")),
         "{text}"
     );
-    assert!(text.contains(&format!("at byte {}", c.offset)), "{text}");
+    assert!(
+        text.contains(&format!(
+            "1 damaged chunk or record (at byte {}), {PER_CHUNK} messages lost",
+            c.offset
+        )),
+        "{text}"
+    );
 
     // The undamaged bag has its commands but no states: the usual refusal, no damage named.
     let (code, text) = replay(&f.bag);

@@ -269,11 +269,19 @@ impl<W: Write + Seek> BagWriter<W> {
 
     /// Registers a topic: its type's schema (once per type name) and its channel (once per
     /// `(topic, type)`). Registering again returns the existing channel.
+    ///
+    /// The new records go in a chunk of their own (the chunk in progress is closed first, and
+    /// theirs after them): MCAP defines a channel once, so a damaged chunk that also held
+    /// messages would take the definition with it, and without a summary (after kill -9) a
+    /// reader could not name the messages of the intact chunks after it.
     pub fn add_topic(&mut self, topic: &TopicInfo) -> Result<ChannelId, RecordError> {
         if let Some(id) = self.channel_of(&topic.topic, &topic.type_name) {
             return Ok(id);
         }
         self.check_usable()?;
+        if self.messages_written > self.messages_flushed {
+            self.flush()?;
+        }
         let schema_id = match self.schemas.get(&topic.type_name) {
             Some(&id) => id,
             None => {
@@ -303,6 +311,7 @@ impl<W: Write + Seek> BagWriter<W> {
             .entry(topic.topic.clone())
             .or_default()
             .push((topic.type_name.clone(), id));
+        self.flush()?;
         Ok(id)
     }
 
