@@ -223,6 +223,43 @@ pub const SIGMA_ANGLE: Range = Range {
     zero_off: false,
 };
 
+/// `dragline replay --position-tol` (m): how far a replayed bucket may be from the recorded.
+pub const REPLAY_POSITION_TOL: Range = Range {
+    lo: 0.0,
+    hi: 0.1,
+    unit: "m",
+    reason: "a 10 cm tolerance already passes a different equilibrium of the reference rig",
+    zero_off: false,
+};
+
+/// `dragline replay --carry-tol` (degrees).
+pub const REPLAY_CARRY_TOL: Range = Range {
+    lo: 0.0,
+    hi: 10.0,
+    unit: "deg",
+    reason: "the paper's example steps the carry angle by about 15 degrees per move; \
+             a wider tolerance passes the neighbouring answer",
+    zero_off: false,
+};
+
+/// `dragline replay --tension-rel` (fraction of the recorded tension).
+pub const REPLAY_TENSION_REL: Range = Range {
+    lo: 0.0,
+    hi: 0.5,
+    unit: "(of the recorded tension)",
+    reason: "half the tension is no longer the same answer",
+    zero_off: false,
+};
+
+/// `dragline replay --tension-abs` (N): tension differences below this always pass.
+pub const REPLAY_TENSION_ABS: Range = Range {
+    lo: 0.0,
+    hi: 1e4,
+    unit: "N",
+    reason: "above 10 kN (a tonne-force) every tension of a 1/16-scale rig passes whatever it is",
+    zero_off: false,
+};
+
 /// `gravity` (m/s²), along -z.
 pub const GRAVITY: Range = Range {
     lo: 1.0,
@@ -404,6 +441,10 @@ pub const ALL: &[(&str, Range)] = &[
     ("transient_rate, tf_rate", RATE),
     ("replay --rate", PLAY_RATE),
     ("replay --delay, --linger", PLAY_WAIT),
+    ("replay --position-tol", REPLAY_POSITION_TOL),
+    ("replay --carry-tol", REPLAY_CARRY_TOL),
+    ("replay --tension-rel", REPLAY_TENSION_REL),
+    ("replay --tension-abs", REPLAY_TENSION_ABS),
     ("maneuver --sample", MANEUVER_SAMPLE),
     ("calibrate --sigma-position", SIGMA_POSITION),
     ("calibrate --sigma-angle", SIGMA_ANGLE),

@@ -462,8 +462,36 @@ fn files_that_are_not_replayable_bags_are_refused_with_exit_code_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("no recorded equilibrium"), "{err}");
-    let (out, _) = replay(&[two.to_str().expect("utf-8"), "--position-tol", "-1"]);
-    assert_eq!(out.status.code(), Some(2));
+    // Tolerances in their ranges: negative, and so wide that any answer would pass.
+    for (flag, v, says) in [
+        (
+            "--position-tol=-1",
+            "",
+            "--position-tol -1 m is outside [0, 0.1] m",
+        ),
+        (
+            "--position-tol",
+            "1e308",
+            "--position-tol 1e308 m is outside",
+        ),
+        (
+            "--carry-tol",
+            "90",
+            "--carry-tol 90 deg is outside [0, 10] deg",
+        ),
+        ("--tension-rel", "NaN", "--tension-rel NaN"),
+        (
+            "--tension-abs",
+            "1e9",
+            "--tension-abs 1e9 N is outside [0, 10000] N",
+        ),
+    ] {
+        let args = [two.to_str().expect("utf-8"), flag, v];
+        let (out, _) = replay(if v.is_empty() { &args[..2] } else { &args });
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flag} {v}: {err}");
+        assert!(err.contains(says), "{flag} {v}: `{says}` not in {err}");
+    }
 }
 
 #[test]

@@ -134,11 +134,16 @@ pub struct RigArgs {
     pub max_time: Option<f64>,
 }
 
+/// `--name`'s value checked against its range (the error names the flag).
+pub fn checked(name: &str, v: f64, range: Range) -> Result<f64, Failure> {
+    range
+        .check(v)
+        .map_err(|e| Failure::input(format!("--{name} {e}")))
+}
+
 /// `--name`'s value, if given, checked against its range (the error names the flag).
 pub fn in_range(name: &str, v: Option<f64>, range: Range) -> Result<Option<f64>, Failure> {
-    v.map(|x| range.check(x))
-        .transpose()
-        .map_err(|e| Failure::input(format!("--{name} {e}")))
+    v.map(|x| checked(name, x, range)).transpose()
 }
 
 /// [`in_range`] into `slot`, when given.

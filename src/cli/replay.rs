@@ -2,10 +2,13 @@
 //! equilibrium checked (a thin adapter over `dragline::replay`); `--publish` plays the bag's
 //! outputs back onto DDS instead.
 
-use super::common::load_rig_arg;
+use super::common::{checked, load_rig_arg};
 use super::progress::Progress;
 use super::Failure;
 use clap::Args;
+use dragline::ranges::{
+    REPLAY_CARRY_TOL, REPLAY_POSITION_TOL, REPLAY_TENSION_ABS, REPLAY_TENSION_REL,
+};
 use dragline::replay::bag::{self, BagContent};
 use dragline::replay::compare::{
     DEFAULT_CARRY_ANGLE_DEG, DEFAULT_POSITION_M, DEFAULT_TENSION_ABS_N, DEFAULT_TENSION_REL,
@@ -70,23 +73,13 @@ pub struct ReplayArgs {
     pub linger: f64,
 }
 
-fn non_negative(name: &str, v: f64) -> Result<f64, Failure> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(Failure::input(format!(
-            "--{name} {v}: must be a finite number >= 0"
-        )))
-    }
-}
-
 impl ReplayArgs {
     fn tolerances(&self) -> Result<Tolerances, Failure> {
         Ok(Tolerances {
-            position_m: non_negative("position-tol", self.position_tol)?,
-            carry_angle_rad: non_negative("carry-tol", self.carry_tol)?.to_radians(),
-            tension_rel: non_negative("tension-rel", self.tension_rel)?,
-            tension_abs_n: non_negative("tension-abs", self.tension_abs)?,
+            position_m: checked("position-tol", self.position_tol, REPLAY_POSITION_TOL)?,
+            carry_angle_rad: checked("carry-tol", self.carry_tol, REPLAY_CARRY_TOL)?.to_radians(),
+            tension_rel: checked("tension-rel", self.tension_rel, REPLAY_TENSION_REL)?,
+            tension_abs_n: checked("tension-abs", self.tension_abs, REPLAY_TENSION_ABS)?,
         })
     }
 }

@@ -1,6 +1,6 @@
 //! `dragline settle`: the equilibrium for commanded hoist and drag lengths.
 
-use super::common::{method_parser, PayloadArgs, RigArgs, TypedCommand};
+use super::common::{checked, method_parser, PayloadArgs, RigArgs, TypedCommand};
 use super::progress::Progress;
 use super::units::{angle_arg, length_arg, Typed};
 use super::Failure;
@@ -97,9 +97,7 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
     };
     cmd.validate(&rig.limits)
         .map_err(|e| Failure::input(typed.refused(&e)))?;
-    let max_wall_s = MAX_WALL
-        .check(a.max_wall)
-        .map_err(|e| Failure::input(format!("--max-wall {e}")))?;
+    let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
     let rig_name = rig.name.clone();
     let eq = solve(rig, preset, &cmd, a.method, max_wall_s)?;
     let (status, message, failure) = if !eq.report.converged {
