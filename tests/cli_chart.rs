@@ -426,3 +426,48 @@ fn bad_input_exits_2_naming_the_argument() {
         "no output for refused input"
     );
 }
+
+/// A point whose settle runs past `--max-wall` is stopped there and marked, not waited for:
+/// two dynamic settles (5.0 s for both here without the budget) under a 0.1 s budget end in a
+/// fraction of a second, exit 4 with every output written and both points `not_converged`.
+#[test]
+fn a_point_past_its_wall_budget_is_marked_not_converged() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let started = std::time::Instant::now();
+    let args = [
+        "--method",
+        "dynamic",
+        "--max-wall",
+        "0.1",
+        "--hoist",
+        "8.001",
+        "--drag",
+        "4.4,4.45",
+    ];
+    let out = chart(&args, dir.path());
+    let wall = started.elapsed();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{stderr}");
+    assert!(
+        stderr.contains("2 of 2 points did not converge"),
+        "{stderr}"
+    );
+    let (_, rows) = read_csv(&dir.path().join("chart.csv"));
+    assert_eq!(rows.len(), 2);
+    assert!(
+        rows.iter().all(|r| r["status"] == "not_converged"),
+        "{rows:?}"
+    );
+    assert!(wall.as_secs_f64() < 5.0, "the chart took {wall:?}");
+    // Out of its range: refused before any work.
+    let out = chart(
+        &["--max-wall", "0", "--hoist", "8.001", "--drag", "4.4"],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--max-wall 0 s is outside [0.1, 3600] s"),
+        "{stderr}"
+    );
+}

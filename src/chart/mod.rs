@@ -19,6 +19,7 @@
 //!     payload: None,
 //!     method: Method::Static,
 //!     rest_hold_s: None,
+//!     max_wall_s: 120.0,
 //! };
 //! let chart = run(&rig, &preset, &spec, &|_| {}).expect("chart");
 //! println!("{} cycles", chart.cycles.len());

@@ -1,12 +1,14 @@
 //! The sweep: one warm-started `Simulator` per hoist length, the hoist lengths in parallel.
 
 use super::point::ChartPoint;
+use crate::ranges::DEFAULT_MAX_WALL_S;
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
 use crate::settle::{Command, CommandError, Method, RestCheck, SimError, Simulator};
 use crate::statics::StaticOptions;
 use crate::units::FT;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::time::Instant;
 
 /// What to chart.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +33,9 @@ pub struct ChartSpec {
     /// a residual near 1e-10 of the rig weight, but it no longer catches an equilibrium that
     /// drifts away (an unstable one) within the hold.
     pub rest_hold_s: Option<f64>,
+    /// Wall time after which one point's settle is stopped (s): the point is reported not
+    /// converged, outcome over budget, and the cycle goes on from where it stopped.
+    pub max_wall_s: f64,
 }
 
 impl ChartSpec {
@@ -45,6 +50,7 @@ impl ChartSpec {
             payload: None,
             method: Method::Static,
             rest_hold_s,
+            max_wall_s: DEFAULT_MAX_WALL_S,
         }
     }
 }
@@ -169,11 +175,15 @@ fn cycle(
                 error,
             })?;
         }
+        let started = Instant::now();
+        let go_on = |_| started.elapsed().as_secs_f64() <= spec.max_wall_s;
         match spec.method {
-            Method::Static => sim.settle_static_with(&opts, RestCheck::Hold),
-            Method::Dynamic => sim.settle(),
+            Method::Static => sim.settle_static_reporting(&opts, RestCheck::Hold, &go_on),
+            Method::Dynamic => sim.settle_with(&go_on),
         };
-        let p = ChartPoint::from_equilibrium(&sim.equilibrium());
+        let mut eq = sim.equilibrium();
+        eq.report.stopped();
+        let p = ChartPoint::from_equilibrium(&eq);
         done(&p);
         points.push(p);
     }

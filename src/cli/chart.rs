@@ -8,7 +8,7 @@
 //! `tension_start_n`, `tension_end_n`, `tension_max_n`, `slack` (0/1), `sagging` (0/1), then
 //! `force_residual` (of the rig weight) and `message` (why a point is marked).
 
-use super::common::{method_parser, PayloadArgs, RigArgs, TypedCommand};
+use super::common::{checked, method_parser, PayloadArgs, RigArgs, TypedCommand};
 use super::progress::Progress;
 use super::units::{angle_arg, lengths_arg, Typed, FT};
 use super::Failure;
@@ -22,6 +22,7 @@ use dragline::measured::MeasuredPose;
 use dragline::plot::chart::MeasuredMark;
 use dragline::plot::chart::{CarryFigure, PoseFigure, TensionFigure};
 use dragline::plot::save;
+use dragline::ranges::{DEFAULT_MAX_WALL_S, MAX_WALL};
 use dragline::settle::Method;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -56,6 +57,10 @@ pub struct ChartArgs {
     /// `dynamic`: the paper's damped RK4 settle at every point (seconds each).
     #[arg(long, value_parser = method_parser(), default_value_t = Method::Static)]
     pub method: Method,
+    /// Stop a point's settle that has not come to rest after this much wall time (s): the
+    /// point is marked not converged, over budget [node: settle.max_wall].
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_MAX_WALL_S)]
+    pub max_wall: f64,
     /// Measured poses to draw over the chart and compare with it (CSV: `hoist_m`, `drag_m`,
     /// optional `azimuth_rad`, any of `bucket_cg_x_m`, `bucket_cg_y_m`, `bucket_cg_z_m`,
     /// `carry_angle_deg`; cells may carry units, `31ft`, `-65deg`).
@@ -276,6 +281,7 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         method: a.method,
         // `--rest-hold` is already in the rig's settle section (RigArgs::load).
         rest_hold_s: None,
+        max_wall_s: checked("max-wall", a.max_wall, MAX_WALL)?,
     };
     std::fs::create_dir_all(&a.out).map_err(|e| {
         Failure::input(format!(
