@@ -666,3 +666,35 @@ fn publish_refuses_bad_input_before_opening_dds() {
         assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
     }
 }
+
+/// The replay stops a settle where the node would have: after the recorded `settle.max_wall`
+/// of wall time. The node recorded here had a 0.1 s budget; the bag's answers converged
+/// (settled without it), so the replay's over-budget settles are mismatches, said so.
+#[test]
+fn a_replayed_settle_keeps_the_recorded_wall_budget() {
+    let f = fixture();
+    let mut tight = f.settings.clone();
+    tight.max_wall_s = 0.1;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = tmp(&dir, "tight.mcap");
+    let mut b = Bag::new(&path, &tight, "/dragline");
+    b.answer("/dragline", &tight, &f.initial, T0_NS - S, T0_NS, 0.0);
+    b.finish();
+    let started = std::time::Instant::now();
+    let (out, j) = replay(&[path.to_str().expect("utf-8"), "--json"]);
+    let wall = started.elapsed();
+    assert_eq!(
+        out.status.code(),
+        Some(5),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let j = j.expect("JSON on stdout");
+    let s = &settles(&j)[0];
+    assert_eq!(s["replayed_outcome"], "over_budget", "{s}");
+    assert_eq!(s["replayed_converged"], false, "{s}");
+    let replayed_wall = s["wall_time_s"].as_f64().expect("wall time");
+    assert!((0.1..0.5).contains(&replayed_wall), "{s}");
+    // The cold settle takes seconds without the budget (the faithful-bag test replays it).
+    assert!(wall.as_secs_f64() < 5.0, "the replay took {wall:?}");
+}

@@ -18,6 +18,9 @@ use crate::replay::plan::{Plan, Step};
 use crate::replay::setup::Setup;
 use crate::settle::{merged_spec, Command, Outcome, SettleEngine, SimError};
 
+/// RK4 steps between two looks at the wall-clock budget (about 25 ms on the reference rig).
+const STEPS_PER_WALL_CHECK: u32 = 1024;
+
 /// How one settle of the replay compares with the bag.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -123,8 +126,13 @@ pub fn run(
         let Some(e) = engine.as_mut() else {
             continue;
         };
-        while !e.advance(u32::MAX) {}
+        while !e.advance(STEPS_PER_WALL_CHECK) {
+            if t0.elapsed().as_secs_f64() > setup.max_wall_s {
+                break;
+            }
+        }
         let mut eq = e.equilibrium();
+        eq.report.stopped();
         let wall = t0.elapsed().as_secs_f64();
         let (outcome, converged) = match (&eq.unreachable, eq.report.outcome) {
             (Some(_), _) => ("unreachable", false),

@@ -30,6 +30,9 @@ pub struct Setup {
     pub initial: Command,
     /// The settle method the node ran (its `engine` parameter).
     pub engine: Method,
+    /// The node's `settle.max_wall` (s): a replayed settle still running after this much wall
+    /// time is stopped, over budget, as the node would have stopped it.
+    pub max_wall_s: f64,
     /// Where the initial command came from.
     pub initial_source: String,
     /// Namespace the node recorded under (from the metadata), if known.
@@ -149,6 +152,7 @@ impl Setup {
             settle: settings.settle,
             initial: settings.initial,
             engine: settings.engine,
+            max_wall_s: settings.max_wall_s,
             initial_source: if from_params {
                 "recorded parameters initial.*".into()
             } else {
