@@ -419,3 +419,42 @@ fn other_commands_flags_are_checked_against_their_ranges() {
         assert!(stderr.contains(says), "{args:?}: no `{says}` in:\n{stderr}");
     }
 }
+
+/// `dragline maneuver --max-wall` bounds the whole run (about 19 s here unbounded): stopped in
+/// the start's settle (0.1 s) or in the manoeuvre (10 s: the start settles in about 4 s
+/// here), it exits 4 near the budget, says what stopped it, and keeps the rows written.
+#[test]
+fn a_maneuver_past_its_wall_budget_stops_with_what_it_wrote() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("m.csv");
+    let csv = csv.to_str().expect("UTF-8 path");
+    for budget in [0.1, 10.0] {
+        let started = std::time::Instant::now();
+        let out = Command::new(BIN)
+            .args(["maneuver", "--paper-example", "--csv", csv, "--max-wall"])
+            .arg(budget.to_string())
+            .output()
+            .expect("run dragline");
+        let wall = started.elapsed().as_secs_f64();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(4), "{budget} s: {stderr}");
+        assert!(
+            wall < budget + 5.0,
+            "{budget} s budget: the run took {wall} s"
+        );
+        let rows = std::fs::read_to_string(csv).map_or(0, |t| t.lines().count());
+        if stderr.contains("the initial state did not settle: OverBudget") {
+            assert!(
+                stderr.contains(&format!("by --max-wall {budget} s")),
+                "{stderr}"
+            );
+        } else {
+            // Reached the manoeuvre: its rows so far are in the file.
+            assert!(stderr.contains("of the 4 holds"), "{stderr}");
+            assert!(rows > 1, "{rows} rows written");
+        }
+        if budget == 0.1 {
+            assert!(stderr.contains("did not settle"), "{stderr}");
+        }
+    }
+}

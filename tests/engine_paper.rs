@@ -19,7 +19,7 @@ fn run(preset: Option<&str>) -> (HoldResult, Vec<HoldResult>) {
     let eq = sim.equilibrium();
     let start = HoldResult::of(&eq, PAPER_DRAG_M[0], first.time_to_rest_after_move_s);
     sim.set_preset(chosen);
-    let holds = run_paper(&mut sim, 1.0, |_, _| {}).expect("manoeuvre");
+    let holds = run_paper(&mut sim, 1.0, |_, _| true).expect("manoeuvre");
     (start, holds)
 }
 

@@ -1,7 +1,7 @@
 //! `dragline maneuver --paper-example`: the paper's example manoeuvre as a time history (its
 //! figures 6-8), with or without the artificial loads.
 
-use super::common::RigArgs;
+use super::common::{checked, RigArgs};
 use super::progress::Progress;
 use super::units::FT;
 use super::Failure;
@@ -13,6 +13,9 @@ use dragline::settle::maneuver::{
 use dragline::settle::{find_preset, Phase, Simulator};
 use std::io::Write;
 use std::path::PathBuf;
+use std::time::Instant;
+
+use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MANEUVER_SAMPLE, MAX_WALL};
 
 #[derive(Debug, Args)]
 pub struct ManeuverArgs {
@@ -31,6 +34,10 @@ pub struct ManeuverArgs {
     /// Sampling interval of the time history (s).
     #[arg(long, default_value_t = 0.01)]
     pub sample: f64,
+    /// Stop after this much wall time (s), the start's settle and the manoeuvre together:
+    /// the time history so far is written, and the run reported not converged.
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_MAX_WALL_S)]
+    pub max_wall: f64,
 }
 
 fn phase_name(p: &Phase) -> &'static str {
@@ -46,9 +53,10 @@ fn phase_name(p: &Phase) -> &'static str {
 
 pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     let (rig, preset) = a.rig.load()?;
-    dragline::ranges::MANEUVER_SAMPLE
-        .check(a.sample)
-        .map_err(|e| Failure::input(format!("--sample {e}")))?;
+    checked("sample", a.sample, MANEUVER_SAMPLE)?;
+    let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
+    let started = Instant::now();
+    let in_budget = || started.elapsed().as_secs_f64() <= max_wall_s;
     let file = std::fs::File::create(&a.csv).map_err(|e| {
         Failure::input(format!(
             "cannot create {}: {e} (check that the directory exists and is writable)",
@@ -65,13 +73,23 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
         (paper_duration_s() * 100.0).round() as u64,
         "maneuver {bar:30} {msg}, ~{eta} left",
     );
-    let first = sim.settle_with(&|t_s| {
+    let mut first = sim.settle_with(&|t_s| {
         progress.message(format!("settling the start: {t_s:.2} s"));
-        true
+        in_budget()
     });
+    first.stopped();
     if !first.converged {
+        let why = if first.outcome == dragline::settle::Outcome::OverBudget {
+            format!(
+                " (stopped at {:.2} s simulated by --max-wall {} s or the step budget)",
+                first.simulated_time_s,
+                show(max_wall_s)
+            )
+        } else {
+            String::new()
+        };
         return Err(Failure::not_converged(format!(
-            "the initial state did not settle: {:?}",
+            "the initial state did not settle: {:?}{why}",
             first.outcome
         )));
     }
@@ -116,6 +134,7 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
         if let Err(e) = writeln!(out, "{row}") {
             write_error.get_or_insert(e);
         }
+        in_budget()
     });
     progress.finish();
     if let Some(e) = write_error {
@@ -124,6 +143,16 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     out.flush().map_err(io)?;
     let holds = holds
         .map_err(|e| Failure::not_converged(format!("{e}; the time history so far is written")))?;
+    if holds.len() < PAPER_DRAG_M.len() - 1 {
+        return Err(Failure::not_converged(format!(
+            "stopped by --max-wall {} s after {} of the {} holds; the time history so far is \
+             written to {}",
+            show(max_wall_s),
+            holds.len(),
+            PAPER_DRAG_M.len() - 1,
+            a.csv.display()
+        )));
+    }
     println!(
         "dragline maneuver --paper-example [{}, preset {used}]: time history in {}",
         a.rig.source(),

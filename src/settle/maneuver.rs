@@ -97,11 +97,13 @@ pub struct Diverged {
 }
 
 /// Run the paper's moves and holds from the simulator's current (settled) state. `sample` is
-/// called every `sample_s` of simulated time with the simulator and the time since the start.
+/// called every `sample_s` of simulated time with the simulator and the time since the start,
+/// and returns whether to go on: stopped (a wall-clock budget), the run returns the holds it
+/// finished, fewer than the paper's four.
 pub fn run_paper(
     sim: &mut Simulator,
     sample_s: f64,
-    mut sample: impl FnMut(&mut Simulator, f64),
+    mut sample: impl FnMut(&mut Simulator, f64) -> bool,
 ) -> Result<Vec<HoldResult>, Diverged> {
     let t_start = sim.time_s();
     sim.follow(&paper_knots())
@@ -115,7 +117,9 @@ pub fn run_paper(
     loop {
         let t = sim.time_s() - t_start;
         if t >= next_sample - 1e-12 {
-            sample(sim, t);
+            if !sample(sim, t) {
+                return Ok(holds);
+            }
             next_sample += sample_s;
         }
         lateral = lateral.max(sim.transient().bucket_cg_m[1].abs());
