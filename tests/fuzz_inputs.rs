@@ -2,14 +2,16 @@
 //! before (NaN, ±inf, subnormals such as 5e-324, 1e308, -0, negatives) mixed into uniform
 //! draws: a command's fields (checked against the rig's limits, then settled by the static
 //! method, answered or refused but never a panic or a hang), every settle option (refused
-//! exactly outside its range in `ranges`), and every double parameter of the node (refused
-//! exactly where its rule says). Each test prints its counts: tried, refused, answered.
+//! exactly outside its range in `ranges`), every double parameter of the node (refused
+//! exactly where its rule says), and the rig file's physical properties (the reference rig with
+//! one value replaced parses exactly when the value is in its range). Each test prints its
+//! counts: tried, refused, answered.
 #![cfg(feature = "node")]
 
 use dragline::node::params::{ParamKind, ParamPhase, PARAMETERS};
 use dragline::node::settings::Settings;
 use dragline::ranges;
-use dragline::rig::{reference_rig, Payload};
+use dragline::rig::{parse_rig, reference_rig, Payload, REFERENCE_RIG_YAML};
 use dragline::settle::{Command, Method, Simulator};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -187,4 +189,70 @@ fn any_double_parameter_is_refused_exactly_where_its_rule_says() {
         },
     );
     n.print("double parameters");
+}
+
+/// A number as YAML writes it (`.nan`, `.inf`; Rust's shortest round-trip form otherwise).
+fn yaml_number(v: f64) -> String {
+    if v.is_nan() {
+        ".nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { ".inf" } else { "-.inf" }.into()
+    } else {
+        format!("{v:?}")
+    }
+}
+
+#[test]
+fn any_rig_property_is_refused_exactly_outside_its_range() {
+    // The first occurrence of each text in the reference rig, and the range of its field.
+    #[rustfmt::skip]
+    let fields: [(&str, ranges::Range); 11] = [
+        ("gravity: 9.80665 ", ranges::GRAVITY),
+        ("mass: 5.497523 ", ranges::BODY_MASS),
+        ("ea_static: 88964.432 ", ranges::EA_STATIC),
+        ("ea_dynamic_arm: 88964.432 ", ranges::EA_DYNAMIC_ARM),
+        ("relaxation_time: 0.01 ", ranges::RELAXATION_TIME),
+        ("mass_per_length: 0.067511 ", ranges::MASS_PER_LENGTH),
+        ("length: 0.27941 ", ranges::ROPE_LENGTH),
+        ("max_payload: 20.0 ", ranges::PAYLOAD_MASS),
+        ("min_hoist_tension_fraction: 0.01 ", ranges::FRACTION),
+        ("ground_z: 0.0 ", ranges::COORDINATE),
+        ("force_factor: 12.0658253 ", ranges::DAMPING_FACTOR),
+    ];
+    for (text, _) in &fields {
+        assert!(
+            REFERENCE_RIG_YAML.contains(text),
+            "the reference rig lacks `{text}`"
+        );
+    }
+    let n = Counts::default();
+    let strategy = (0..fields.len()).prop_flat_map(move |i| {
+        let r = fields[i].1;
+        (Just(i), number(r.lo.max(-1e12), r.hi.min(1e12)))
+    });
+    run(384, strategy, |(i, v)| {
+        let (text, range) = fields[i];
+        let key = text.split(':').next().unwrap_or_default();
+        let yaml = REFERENCE_RIG_YAML.replacen(text, &format!("{key}: {} ", yaml_number(v)), 1);
+        Counts::add(&n.tried);
+        let parsed = parse_rig(&yaml);
+        prop_assert_eq!(
+            parsed.is_ok(),
+            range.contains(v),
+            "{} = {}: {:?}",
+            key,
+            v,
+            parsed.as_ref().err().map(ToString::to_string)
+        );
+        match parsed {
+            Ok(_) => Counts::add(&n.answered),
+            Err(e) => {
+                Counts::add(&n.refused);
+                let e = e.to_string();
+                prop_assert!(e.contains(key) && e.len() < 400, "{}", e);
+            }
+        }
+        Ok(())
+    });
+    n.print("rig properties");
 }
