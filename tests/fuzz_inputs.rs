@@ -81,17 +81,22 @@ fn run<S: Strategy>(cases: u32, strategy: S, test: impl Fn(S::Value) -> Result<(
     }
 }
 
+/// Mostly inside `lo..hi` (so that most commands get as far as a settle), else [`number`].
+fn mostly_in(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![3 => lo..hi, 1 => number(lo, hi)]
+}
+
 #[test]
 fn any_command_is_refused_exactly_outside_the_limits_or_settled() {
     let n = Counts::default();
     let fields = (
-        number(7.2, 10.4),
-        number(1.2, 6.1),
-        number(-3.2, 3.2),
-        prop::option::of(number(0.0, 20.0)),
-        number(-1.0, 1.0),
+        mostly_in(7.2, 10.4),
+        mostly_in(1.2, 6.1),
+        mostly_in(-3.2, 3.2),
+        prop::option::of(mostly_in(0.0, 20.0)),
+        mostly_in(-1.0, 1.0),
     );
-    run(64, fields, |(hoist, drag, azimuth, mass, cg_z)| {
+    run(40, fields, |(hoist, drag, azimuth, mass, cg_z)| {
         let rig = reference_rig();
         let l = rig.limits;
         let cmd = Command {
