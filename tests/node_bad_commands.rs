@@ -179,6 +179,37 @@ async fn bad_commands_are_rejected_and_the_last_good_state_kept() {
     );
 }
 
+/// A publisher on `drag_length_cmd` that announces the type `package/msg/name` and sends `M`.
+fn drag_publisher_as<M: ros2_client::Message>(
+    peer: &mut Peer,
+    package: &str,
+    name: &str,
+) -> ros2_client::Publisher<M> {
+    let qos = dragline::node::interface::COMMAND_QOS.ros2_client();
+    let topic = peer
+        .node
+        .create_topic(
+            &ros2_client::Name::parse("/dragline/drag_length_cmd").expect("name"),
+            ros2_client::MessageTypeName::new(package, name),
+            &qos,
+        )
+        .expect("topic");
+    peer.node
+        .create_publisher::<M>(&topic, Some(qos))
+        .expect("publisher")
+}
+
+/// The value of `key` in the `<node>: inputs` diagnostics entry, if there is one.
+fn inputs_value<'a>(d: &'a DiagnosticArray, key: &str) -> Option<&'a str> {
+    d.status
+        .iter()
+        .find(|s| s.name.ends_with(": inputs"))?
+        .values
+        .iter()
+        .find(|kv| kv.key == key)
+        .map(|kv| kv.value.as_str())
+}
+
 /// One byte where `std_msgs/msg/Float64` has eight: a real DDS sample the node cannot decode.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct OneByte {
@@ -201,33 +232,13 @@ async fn malformed_samples_are_counted_on_diagnostics_and_logged_once() {
         .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
     let rosout = peer.rosout();
     let diagnostics = peer.latched::<DiagnosticArray>("/diagnostics");
-    let qos = dragline::node::interface::COMMAND_QOS.ros2_client();
-    let topic = peer
-        .node
-        .create_topic(
-            &ros2_client::Name::parse("/dragline/drag_length_cmd").expect("name"),
-            ros2_client::MessageTypeName::new("std_msgs", "Float64"),
-            &qos,
-        )
-        .expect("topic");
-    let garbage = peer
-        .node
-        .create_publisher::<OneByte>(&topic, Some(qos))
-        .expect("publisher");
+    let garbage = drag_publisher_as::<OneByte>(&mut peer, "std_msgs", "Float64");
     peer.publish_matched(&garbage, OneByte { b: 7 }, T).await;
     for b in 0..4 {
         publish(&garbage, OneByte { b }).await;
     }
     let counted = |d: &DiagnosticArray| {
-        d.status
-            .iter()
-            .find(|s| s.name.ends_with(": inputs"))
-            .and_then(|s| {
-                s.values
-                    .iter()
-                    .find(|kv| kv.key == "malformed_samples")
-                    .and_then(|kv| kv.value.parse::<u64>().ok())
-            })
+        inputs_value(d, "malformed_samples").and_then(|v| v.parse::<u64>().ok())
     };
     let d = wait_for(&diagnostics, T, |d| counted(d).is_some_and(|n| n >= 5))
         .await
@@ -313,19 +324,7 @@ async fn a_publisher_of_another_type_is_named_and_not_read() {
         .unwrap_or_else(|| panic!("no startup state:\n{}", node.stderr_text()));
     let rosout = peer.rosout();
     let diagnostics = peer.latched::<DiagnosticArray>("/diagnostics");
-    let qos = dragline::node::interface::COMMAND_QOS.ros2_client();
-    let topic = peer
-        .node
-        .create_topic(
-            &ros2_client::Name::parse("/dragline/drag_length_cmd").expect("name"),
-            ros2_client::MessageTypeName::new("std_msgs", "String"),
-            &qos,
-        )
-        .expect("topic");
-    let text = peer
-        .node
-        .create_publisher::<Text>(&topic, Some(qos))
-        .expect("publisher");
+    let text = drag_publisher_as::<Text>(&mut peer, "std_msgs", "String");
     // Twelve bytes and more: each decodes as a Float64 if read as one.
     let words = Text {
         data: "four point four".into(),
@@ -335,11 +334,7 @@ async fn a_publisher_of_another_type_is_named_and_not_read() {
         publish(&text, words.clone()).await;
     }
     let counted = |d: &DiagnosticArray| {
-        d.status
-            .iter()
-            .find(|s| s.name.ends_with(": inputs"))
-            .and_then(|s| s.values.iter().find(|kv| kv.key == "last_error"))
-            .is_some_and(|kv| kv.value.contains("std_msgs::msg::dds_::String_"))
+        inputs_value(d, "last_error").is_some_and(|v| v.contains("std_msgs::msg::dds_::String_"))
     };
     wait_for(&diagnostics, T, counted).await.unwrap_or_else(|| {
         panic!(
