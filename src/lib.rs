@@ -16,6 +16,7 @@ pub mod rig;
 pub mod settle;
 pub mod statics;
 pub mod units;
+pub mod wall;
 
 #[cfg(feature = "node")]
 pub mod node;

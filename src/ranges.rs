@@ -140,7 +140,7 @@ pub const MAX_TIME: Range = Range {
 };
 
 /// The default wall-clock budget of one settle (s): the node's `settle.max_wall` and
-/// `dragline settle --max-wall`. The reference rig's slowest cold settle takes about 10 s.
+/// `dragline settle --max-wall`. A cold dynamic settle of the reference rig takes about 3.6 s here.
 pub const DEFAULT_MAX_WALL_S: f64 = 120.0;
 
 /// `settle.max_wall` (s, a node parameter; `dragline settle --max-wall`): wall time after

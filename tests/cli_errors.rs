@@ -235,7 +235,7 @@ const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
 
 /// A settle past its wall-clock budget stops there: exit 4 (not converged), the report says
 /// over budget and why, and the run ends near the budget, not at the settle's natural end
-/// (a cold settle of the reference rig takes about 2 s of wall time here).
+/// (a cold settle of the reference rig takes about 3.6 s of wall time here).
 #[test]
 fn a_settle_past_its_wall_budget_stops_not_converged_over_budget() {
     let started = std::time::Instant::now();
@@ -254,7 +254,7 @@ fn a_settle_past_its_wall_budget_stops_not_converged_over_budget() {
     let engine_wall = doc["equilibrium"]["report"]["wall_time_s"]
         .as_f64()
         .expect("wall time");
-    // The budget is checked every 1024 RK4 steps (about 25 ms here).
+    // The budget is checked every 1024 RK4 steps (about 20 ms here: 18-21 us a step).
     assert!(
         (0.1..0.5).contains(&engine_wall),
         "engine wall {engine_wall} s"

@@ -6,9 +6,9 @@ use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
 use crate::settle::{Command, CommandError, Method, RestCheck, SimError, Simulator};
 use crate::statics::StaticOptions;
 use crate::units::FT;
+use crate::wall::WallBudget;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::time::Instant;
 
 /// What to chart.
 #[derive(Debug, Clone, PartialEq)]
@@ -175,8 +175,8 @@ fn cycle(
                 error,
             })?;
         }
-        let started = Instant::now();
-        let go_on = |_| started.elapsed().as_secs_f64() <= spec.max_wall_s;
+        let budget = WallBudget::start(spec.max_wall_s);
+        let go_on = |_| budget.left();
         match spec.method {
             Method::Static => sim.settle_static_reporting(&opts, RestCheck::Hold, &go_on),
             Method::Dynamic => sim.settle_with(&go_on),

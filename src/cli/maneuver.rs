@@ -13,9 +13,9 @@ use dragline::settle::maneuver::{
 use dragline::settle::{find_preset, Phase, Simulator};
 use std::io::Write;
 use std::path::PathBuf;
-use std::time::Instant;
 
 use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MANEUVER_SAMPLE, MAX_WALL};
+use dragline::wall::WallBudget;
 
 #[derive(Debug, Args)]
 pub struct ManeuverArgs {
@@ -55,8 +55,7 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     let (rig, preset) = a.rig.load()?;
     checked("sample", a.sample, MANEUVER_SAMPLE)?;
     let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
-    let started = Instant::now();
-    let in_budget = || started.elapsed().as_secs_f64() <= max_wall_s;
+    let budget = WallBudget::start(max_wall_s);
     let file = std::fs::File::create(&a.csv).map_err(|e| {
         Failure::input(format!(
             "cannot create {}: {e} (check that the directory exists and is writable)",
@@ -75,7 +74,7 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     );
     let mut first = sim.settle_with(&|t_s| {
         progress.message(format!("settling the start: {t_s:.2} s"));
-        in_budget()
+        budget.left()
     });
     first.stopped();
     if !first.converged {
@@ -134,7 +133,7 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
         if let Err(e) = writeln!(out, "{row}") {
             write_error.get_or_insert(e);
         }
-        in_budget()
+        budget.left()
     });
     progress.finish();
     if let Some(e) = write_error {

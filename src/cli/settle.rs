@@ -9,8 +9,8 @@ use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MAX_STEPS, MAX_WALL};
 use dragline::rig::{ArtificialPreset, RigSpec};
 use dragline::settle::{Command, Equilibrium, Method, Outcome, RestCheck, Simulator};
 use dragline::statics::StaticOptions;
+use dragline::wall::WallBudget;
 use serde::Serialize;
-use std::time::Instant;
 
 #[derive(Debug, Args)]
 pub struct SettleArgs {
@@ -61,12 +61,12 @@ fn solve(
     method: Method,
     max_wall_s: f64,
 ) -> Result<Equilibrium, Failure> {
-    let t0 = Instant::now();
+    let budget = WallBudget::start(max_wall_s);
     let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
     let progress = Progress::spinner("settle {spinner} {msg}  wall {elapsed}");
     let tick = |t_s: f64| {
         progress.message(format!("{t_s:.2} s simulated"));
-        t0.elapsed().as_secs_f64() <= max_wall_s
+        budget.left()
     };
     match method {
         Method::Dynamic => sim.settle_with(&tick),
@@ -77,7 +77,7 @@ fn solve(
     progress.clear();
     let mut eq = sim.equilibrium();
     eq.report.stopped();
-    eq.report.wall_time_s = t0.elapsed().as_secs_f64();
+    eq.report.wall_time_s = budget.elapsed_s();
     Ok(eq)
 }
 

@@ -16,10 +16,9 @@ use crate::replay::bag::RecordedAnswer;
 use crate::replay::compare::{compare, Comparison, Tolerances};
 use crate::replay::plan::{Plan, Step};
 use crate::replay::setup::Setup;
+use crate::settle::simulator::PROGRESS_EVERY;
 use crate::settle::{merged_spec, Command, Outcome, SettleEngine, SimError};
-
-/// RK4 steps between two looks at the wall-clock budget (about 25 ms on the reference rig).
-const STEPS_PER_WALL_CHECK: u32 = 1024;
+use crate::wall::WallBudget;
 
 /// How one settle of the replay compares with the bag.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -96,7 +95,7 @@ pub fn run(
     let mut settles = Vec::new();
     for step in &plan.steps {
         let recorded = step.answer.and_then(|i| answers.get(i)).cloned();
-        let t0 = Instant::now();
+        let budget = WallBudget::start(setup.max_wall_s);
         match engine.as_mut() {
             Some(e) if !step.cold_start => {
                 let spec = merged_spec(e.rig(), &setup.settle);
@@ -126,14 +125,15 @@ pub fn run(
         let Some(e) = engine.as_mut() else {
             continue;
         };
-        while !e.advance(STEPS_PER_WALL_CHECK) {
-            if t0.elapsed().as_secs_f64() > setup.max_wall_s {
+        // The budget is looked at as often as a settle reports progress.
+        while !e.advance(PROGRESS_EVERY as u32) {
+            if !budget.left() {
                 break;
             }
         }
         let mut eq = e.equilibrium();
         eq.report.stopped();
-        let wall = t0.elapsed().as_secs_f64();
+        let wall = budget.elapsed_s();
         let (outcome, converged) = match (&eq.unreachable, eq.report.outcome) {
             (Some(_), _) => ("unreachable", false),
             (None, Outcome::Rest) => ("rest", eq.report.converged),

@@ -5,7 +5,7 @@ use super::names::segment_name;
 use super::spec::*;
 use super::yaml::{join, Child, Node};
 use crate::bounded::{read_capped, too_deep, ReadError, MAX_DEPTH};
-use crate::ranges::{self, Range};
+use crate::ranges;
 use nalgebra::Matrix3;
 use serde_yaml_ng::Value;
 
@@ -598,19 +598,13 @@ fn parse_law(n: &Node, force: bool) -> Result<LoadLaw, RigError> {
             "angular_crossing_time",
         )
     };
-    let get = |k: &str, default: f64, range: &Range| -> Result<f64, RigError> {
-        match n.opt(k)? {
-            Some(c) => c.node().within(range),
-            None => Ok(default),
-        }
-    };
     let law = LoadLaw {
-        rate_per_s: get(rate, 0.0, &ranges::DAMPING_RATE)?,
-        factor: get(f, 0.0, &ranges::DAMPING_FACTOR)?,
-        min: get(mn, 0.0, &ranges::DAMPING_CAP)?,
-        max: get(mx, f64::INFINITY, &ranges::DAMPING_CAP)?,
-        crossing_rate_per_s: get(cross, 0.0, &ranges::DAMPING_RATE)?,
-        crossing_time_s: get(cross_t, 0.0, &ranges::DAMPING_TIME)?,
+        rate_per_s: n.opt_within(rate, 0.0, &ranges::DAMPING_RATE)?,
+        factor: n.opt_within(f, 0.0, &ranges::DAMPING_FACTOR)?,
+        min: n.opt_within(mn, 0.0, &ranges::DAMPING_CAP)?,
+        max: n.opt_within(mx, f64::INFINITY, &ranges::DAMPING_CAP)?,
+        crossing_rate_per_s: n.opt_within(cross, 0.0, &ranges::DAMPING_RATE)?,
+        crossing_time_s: n.opt_within(cross_t, 0.0, &ranges::DAMPING_TIME)?,
     };
     if law.crossing_rate_per_s > 0.0 && law.crossing_time_s <= 0.0 {
         return Err(RigError::Invalid {
@@ -707,12 +701,6 @@ fn parse_presets(
         };
         let ropes_l = fill(rope_loads, "rope", &|i| ropes[i].name.clone())?;
         let bodies_l = fill(body_loads, "body", &|i| bodies[i].name.clone())?;
-        if time.2 > 1.0 {
-            return Err(RigError::Invalid {
-                field: join(&c.path, "time_factor.while_moving"),
-                problem: "must be within [0, 1]".into(),
-            });
-        }
         let preset = ArtificialPreset {
             name: name.to_string(),
             ropes: ropes_l,
@@ -763,22 +751,17 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
         Some(c) => c.node().range(&ranges::AZIMUTH_LIMIT)?,
         None => [-std::f64::consts::PI, std::f64::consts::PI],
     };
-    let opt = |k: &str, d: f64, range: &Range| -> Result<f64, RigError> {
-        match n.opt(k)? {
-            Some(c) => c.node().within(range),
-            None => Ok(d),
-        }
-    };
     Ok(Limits {
         hoist_length_m: hoist,
         drag_length_m: drag,
         boom_azimuth_rad: az,
-        ground_z_m: opt("ground_z", 0.0, &ranges::COORDINATE)?,
-        min_hoist_tension_fraction: opt("min_hoist_tension_fraction", 0.01, &ranges::FRACTION)?,
-        max_payload_kg: match n.opt("max_payload")? {
-            Some(c) => c.node().within(&ranges::PAYLOAD_MASS)?,
-            None => 0.0,
-        },
+        ground_z_m: n.opt_within("ground_z", 0.0, &ranges::COORDINATE)?,
+        min_hoist_tension_fraction: n.opt_within(
+            "min_hoist_tension_fraction",
+            0.01,
+            &ranges::FRACTION,
+        )?,
+        max_payload_kg: n.opt_within("max_payload", 0.0, &ranges::PAYLOAD_MASS)?,
     })
 }
 

@@ -195,6 +195,14 @@ impl<'a> Node<'a> {
         in_range(self.path.to_string(), x, range)
     }
 
+    /// The number under `key` if present, in `range`; else `default`.
+    pub fn opt_within(&self, key: &str, default: f64, range: &Range) -> Result<f64, RigError> {
+        match self.opt(key)? {
+            Some(c) => c.node().within(range),
+            None => Ok(default),
+        }
+    }
+
     pub fn usize(&self) -> Result<usize, RigError> {
         let n = self
             .plain()?
