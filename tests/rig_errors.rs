@@ -687,8 +687,11 @@ proptest! {
             let mut i = n % count(&tree);
             apply(&mut tree, &mut i, e);
         }
-        let text = serde_yaml_ng::to_string(&tree).expect("a tree serialises");
-        check(&text)?;
+        // An edit can nest a tagged value in a tagged value, which serde_yaml_ng cannot
+        // write: such a tree has no text to read, so the case is discarded, not passed.
+        let text = serde_yaml_ng::to_string(&tree);
+        prop_assume!(text.is_ok(), "{:?}", text);
+        check(&text.unwrap_or_default())?;
     }
 
     #[test]
