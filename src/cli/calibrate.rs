@@ -1,7 +1,7 @@
 //! `dragline calibrate`: fit named rig parameters to measured poses and write the calibrated rig.
 
 use super::common::in_range;
-use super::common::{refused_value, RigArgs};
+use super::common::RigArgs;
 use super::progress::Progress;
 use super::units::{parse_length, FT};
 use super::Failure;
@@ -140,7 +140,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
         FitError::Start(EvalError::Command { line, error }) => Failure::input(format!(
             "calibrate refused: {}: line {line}: {}",
             a.measured.display(),
-            refused_value(&error, column_of(error.field), None)
+            error.worded(column_of(error.field), None)
         )),
         e => Failure::input(format!("calibrate refused: {e}")),
     })?;

@@ -8,7 +8,7 @@ use dragline::ranges::{
     Range, MAX_TIME, REST_ANGULAR_RATE, REST_FORCE_RESIDUAL, REST_HOLD, REST_SPEED,
 };
 use dragline::rig::{load_rig_file, reference_rig, ArtificialPreset, Payload, RigSpec};
-use dragline::settle::{find_preset, CommandError, Method, Problem};
+use dragline::settle::{find_preset, CommandError, Method};
 use std::path::{Path, PathBuf};
 
 /// The text typed for each command flag, to word a refused command in the user's terms.
@@ -23,7 +23,7 @@ pub struct TypedCommand<'a> {
 }
 
 impl TypedCommand<'_> {
-    /// `e` worded with the flag that set the refused value, as typed (see [`refused_value`]).
+    /// `e` worded with the flag that set the refused value, as typed (see `CommandError::worded`).
     pub fn refused(&self, e: &CommandError) -> String {
         let (flag, text) = match e.field {
             "hoist_length" => ("--hoist", Some(self.hoist)),
@@ -37,7 +37,7 @@ impl TypedCommand<'_> {
             // A plain number (kg): clap parsed it, so it was typed bare.
             None => Some(e.value.to_string()),
         };
-        refused_value(e, flag, typed.as_deref())
+        e.worded(flag, typed.as_deref())
     }
 }
 
@@ -52,36 +52,6 @@ fn value_as_typed(t: &str, value: f64) -> Option<String> {
     } else {
         None
     }
-}
-
-/// A refused command value in the user's words: `name` is what set it (a flag, `--hoist`, or a
-/// file's column), `typed` the text given for that value when known. The other unit is
-/// suggested only for a number typed without one:
-/// `--hoist 26.25 is outside [7.2, 10.4] m; did you mean 26.25ft (8.001 m)?`.
-pub fn refused_value(e: &CommandError, name: &str, typed: Option<&str>) -> String {
-    let bare = typed.is_some_and(|t| t.parse::<f64>().is_ok());
-    let value = match typed {
-        Some(t) if bare => t.to_string(),
-        Some(t) => format!("{t} ({} {})", e.value, e.unit),
-        None => format!("{} {}", e.value, e.unit),
-    };
-    let [lo, hi] = e.range;
-    let unit = e.unit;
-    let what = match e.kind {
-        Problem::NotANumber => "is not a number (NaN); give a finite value".to_string(),
-        Problem::Infinite => "is infinite; give a finite value".to_string(),
-        Problem::Negative => {
-            format!("is negative: a length must be within [{lo}, {hi}] {unit}")
-        }
-        Problem::OutOfRange => format!("is outside [{lo}, {hi}] {unit}"),
-        Problem::TooFar => format!("({}): {}", e.field, e.problem),
-    };
-    let hint = e
-        .unit_hint()
-        .filter(|_| bare)
-        .map(|h| format!("; did you mean {h}?"))
-        .unwrap_or_default();
-    format!("{name} {value} {what}{hint}")
 }
 
 /// A `--rig FILE`, its errors starting with the path as given: `--rig README.md: not valid

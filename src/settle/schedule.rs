@@ -77,6 +77,36 @@ impl std::fmt::Display for UnitHint {
 }
 
 impl CommandError {
+    /// The refusal in the user's words: `name` is what set the value (a flag, `--hoist`, a
+    /// file's column, a Python argument), `typed` the text given for that value when known.
+    /// The other unit is suggested only for a number typed without one:
+    /// `--hoist 26.25 is outside [7.2, 10.4] m; did you mean 26.25ft (8.001 m)?`.
+    pub fn worded(&self, name: &str, typed: Option<&str>) -> String {
+        let bare = typed.is_some_and(|t| t.parse::<f64>().is_ok());
+        let value = match typed {
+            Some(t) if bare => t.to_string(),
+            Some(t) => format!("{t} ({} {})", self.value, self.unit),
+            None => format!("{} {}", self.value, self.unit),
+        };
+        let [lo, hi] = self.range;
+        let unit = self.unit;
+        let what = match self.kind {
+            Problem::NotANumber => "is not a number (NaN); give a finite value".to_string(),
+            Problem::Infinite => "is infinite; give a finite value".to_string(),
+            Problem::Negative => {
+                format!("is negative: a length must be within [{lo}, {hi}] {unit}")
+            }
+            Problem::OutOfRange => format!("is outside [{lo}, {hi}] {unit}"),
+            Problem::TooFar => format!("({}): {}", self.field, self.problem),
+        };
+        let hint = self
+            .unit_hint()
+            .filter(|_| bare)
+            .map(|h| format!("; did you mean {h}?"))
+            .unwrap_or_default();
+        format!("{name} {value} {what}{hint}")
+    }
+
     /// The other reading of an out-of-range value that fits (feet for `m`, degrees for `rad`).
     pub fn unit_hint(&self) -> Option<UnitHint> {
         if self.kind != Problem::OutOfRange {
