@@ -5,6 +5,7 @@
 //! in, plain data out; no ROS, tokio, clock or file I/O apart from `rig`'s file reader).
 //! `node` (ROS 2 adapter) and `record` (MCAP recorder) are thin adapters behind the `node` feature.
 
+pub mod answer;
 pub mod bounded;
 pub mod calibrate;
 pub mod catenary;

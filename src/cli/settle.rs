@@ -5,11 +5,10 @@ use super::progress::Progress;
 use super::units::{angle_arg, length_arg, Typed};
 use super::Failure;
 use clap::Args;
+use dragline::answer::{self, Verdict};
 use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MAX_STEPS, MAX_WALL};
 use dragline::rig::{ArtificialPreset, RigSpec};
-use dragline::settle::{Command, Equilibrium, Method, Outcome, RestCheck, Simulator};
-use dragline::statics::StaticOptions;
-use dragline::wall::WallBudget;
+use dragline::settle::{Command, Equilibrium, Method, Outcome};
 use serde::Serialize;
 
 #[derive(Debug, Args)]
@@ -52,8 +51,7 @@ pub struct SettleOutput<'a> {
     pub equilibrium: &'a Equilibrium,
 }
 
-/// Settle one command from a cold start, a spinner with the simulated time on a terminal,
-/// stopped after `max_wall_s` of wall time; report wall time.
+/// Settle one command from a cold start, a spinner with the simulated time on a terminal.
 fn solve(
     rig: RigSpec,
     preset: ArtificialPreset,
@@ -61,24 +59,12 @@ fn solve(
     method: Method,
     max_wall_s: f64,
 ) -> Result<Equilibrium, Failure> {
-    let budget = WallBudget::start(max_wall_s);
-    let mut sim = Simulator::new(rig, preset, cmd).map_err(|e| Failure::input(e.to_string()))?;
     let progress = Progress::spinner("settle {spinner} {msg}  wall {elapsed}");
-    let tick = |t_s: f64| {
-        progress.message(format!("{t_s:.2} s simulated"));
-        budget.left()
-    };
-    match method {
-        Method::Dynamic => sim.settle_with(&tick),
-        Method::Static => {
-            sim.settle_static_reporting(&StaticOptions::default(), RestCheck::Certificate, &tick)
-        }
-    };
+    let tick = |t_s: f64| progress.message(format!("{t_s:.2} s simulated"));
+    let eq = answer::settle(rig, preset, cmd, method, max_wall_s, &tick)
+        .map_err(|e| Failure::input(e.to_string()));
     progress.clear();
-    let mut eq = sim.equilibrium();
-    eq.report.stopped();
-    eq.report.wall_time_s = budget.elapsed_s();
-    Ok(eq)
+    eq
 }
 
 pub fn run(a: &SettleArgs) -> Result<(), Failure> {
@@ -100,31 +86,25 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
     let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
     let rig_name = rig.name.clone();
     let eq = solve(rig, preset, &cmd, a.method, max_wall_s)?;
-    let (status, message, failure) = if !eq.report.converged {
-        let mut m = format!(
-            "the settle did not converge ({:?} after {:.2} s simulated; final speed {:.2e} m/s, residual {:.2e} of weight): the pose below is NOT an equilibrium",
-            eq.report.outcome, eq.report.simulated_time_s, eq.report.motion.max_speed_m_s, eq.report.motion.force_residual
-        );
-        if eq.report.outcome == Outcome::OverBudget {
-            m += &format!(
-                "; stopped at {:.2} s of wall time and {} RK4 steps, by --max-wall {} s or the \
-                 budget of {MAX_STEPS} steps (raise --max-wall, or try --method static)",
-                eq.report.wall_time_s,
-                eq.report.steps,
-                show(max_wall_s)
-            );
+    let verdict = answer::verdict(&eq);
+    let (message, failure) = match &verdict {
+        Verdict::NotConverged(m) => {
+            let mut m = format!("{m}: the pose below is NOT an equilibrium");
+            if eq.report.outcome == Outcome::OverBudget {
+                m += &format!(
+                    "; stopped at {:.2} s of wall time and {} RK4 steps, by --max-wall {} s or the \
+                     budget of {MAX_STEPS} steps (raise --max-wall, or try --method static)",
+                    eq.report.wall_time_s,
+                    eq.report.steps,
+                    show(max_wall_s)
+                );
+            }
+            (Some(m.clone()), Some(Failure::not_converged(m)))
         }
-        (
-            "not_converged",
-            Some(m.clone()),
-            Some(Failure::not_converged(m)),
-        )
-    } else if let Some(u) = &eq.unreachable {
-        let m = format!("command refused: {}", u.reason);
-        ("unreachable", Some(m.clone()), Some(Failure::refused(m)))
-    } else {
-        ("converged", None, None)
+        Verdict::Unreachable(m) => (Some(m.clone()), Some(Failure::refused(m.clone()))),
+        Verdict::Converged => (None, None),
     };
+    let status = verdict.status();
     if a.json {
         let out = SettleOutput {
             schema: "dragline-settle/1",
