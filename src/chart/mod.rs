@@ -29,6 +29,7 @@ pub mod compare;
 pub mod lengths;
 pub mod point;
 pub mod sweep;
+pub mod table;
 
 pub use compare::{compare, Comparison, CycleAgreement, Difference, PredictError, Unmatched};
 pub use lengths::{Lengths, LengthsError, MAX_POINTS};

@@ -1,12 +1,5 @@
 //! `dragline chart`: the static pose chart over lists or ranges of hoist and drag lengths,
-//! written as CSV, JSON and pictures (SVG and PNG).
-//!
-//! CSV columns (SI, one row per point, cycle by cycle in sweep order): `hoist_m`, `drag_m`,
-//! `azimuth_rad`, `status` (`converged`, `unreachable`, `not_converged`), `bucket_cg_x_m`,
-//! `bucket_cg_y_m`, `bucket_cg_z_m`, `bucket_ref_x_m`, `bucket_ref_y_m`, `bucket_ref_z_m`,
-//! `carry_angle_deg`, `pitch_deg`, `roll_deg`, `yaw_deg`, then for every segment `<name>_`
-//! `tension_start_n`, `tension_end_n`, `tension_max_n`, `slack` (0/1), `sagging` (0/1), then
-//! `force_residual` (of the rig weight) and `message` (why a point is marked).
+//! written as CSV (the columns of `dragline::chart::table`), JSON and pictures (SVG and PNG).
 
 use super::common::{checked, method_parser, PayloadArgs, RigArgs, TypedCommand};
 use super::progress::Progress;
@@ -17,7 +10,6 @@ use dragline::chart::{
     compare, run as run_chart, Chart, ChartError, ChartPoint, ChartSpec, Comparison, Lengths,
     Status,
 };
-use dragline::measured::columns;
 use dragline::measured::MeasuredPose;
 use dragline::plot::chart::MeasuredMark;
 use dragline::plot::chart::{CarryFigure, PoseFigure, TensionFigure};
@@ -128,75 +120,6 @@ fn describe(l: &Lengths, v: &[f64]) -> String {
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
-    }
-}
-
-/// The CSV text of a chart.
-pub fn csv(chart: &Chart) -> String {
-    let mut head = vec![
-        columns::HOIST.to_string(),
-        columns::DRAG.to_string(),
-        columns::AZIMUTH.to_string(),
-        "status".into(),
-        columns::CG_X.into(),
-        columns::CG_Y.into(),
-        columns::CG_Z.into(),
-        "bucket_ref_x_m".into(),
-        "bucket_ref_y_m".into(),
-        "bucket_ref_z_m".into(),
-        columns::CARRY.into(),
-        "pitch_deg".into(),
-        "roll_deg".into(),
-        "yaw_deg".into(),
-    ];
-    for s in &chart.segment_names {
-        for q in [
-            "tension_start_n",
-            "tension_end_n",
-            "tension_max_n",
-            "slack",
-            "sagging",
-        ] {
-            head.push(format!("{s}_{q}"));
-        }
-    }
-    head.push("force_residual".into());
-    head.push("message".into());
-    let mut out = head.join(",");
-    out.push('\n');
-    for p in chart.points() {
-        let mut row: Vec<String> = vec![
-            p.hoist_m.to_string(),
-            p.drag_m.to_string(),
-            p.azimuth_rad.to_string(),
-            p.status.as_str().into(),
-        ];
-        row.extend(p.bucket_cg_m.iter().map(|v| v.to_string()));
-        row.extend(p.bucket_reference_m.iter().map(|v| v.to_string()));
-        for v in [p.carry_angle_deg, p.pitch_deg, p.roll_deg, p.yaw_deg] {
-            row.push(v.to_string());
-        }
-        for s in &p.segments {
-            row.push(s.tension_start_n.to_string());
-            row.push(s.tension_end_n.to_string());
-            row.push(s.tension_max_n.to_string());
-            row.push(u8::from(s.slack).to_string());
-            row.push(u8::from(s.sagging).to_string());
-        }
-        row.push(p.force_residual.to_string());
-        row.push(quote(p.message.as_deref().unwrap_or("")));
-        out.push_str(&row.join(","));
-        out.push('\n');
-    }
-    out
-}
-
-/// A CSV cell, quoted (RFC 4180) when it needs to be.
-fn quote(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
     }
 }
 
@@ -316,7 +239,7 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         .map(|c| marks(&chart, &measured, c))
         .unwrap_or_default();
     let csv_path = a.out.join("chart.csv");
-    write(&csv_path, &csv(&chart))?;
+    write(&csv_path, &dragline::chart::table::csv(&chart))?;
     let doc = ChartOutput {
         schema: "dragline-chart/1",
         rig: a.rig.source(),
