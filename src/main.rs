@@ -21,6 +21,9 @@ enum Cmd {
     Maneuver(cli::maneuver::ManeuverArgs),
     /// Static pose chart over hoist and drag lengths: CSV, JSON and pictures (SVG, PNG).
     Chart(cli::chart::ChartArgs),
+    /// Join the shard files of `dragline chart --shard K/N` into the chart's CSV, JSON and
+    /// pictures, the same bytes as one unsharded run.
+    ChartMerge(cli::chart::ChartMergeArgs),
     /// Draw the time histories `dragline maneuver --csv` writes (bucket x, z, carry angle).
     PlotManeuver(cli::plot_maneuver::PlotManeuverArgs),
     /// Run the ROS 2 node (what `dragline` with no subcommand does).
@@ -83,6 +86,7 @@ fn main() -> ExitCode {
         Some(Cmd::Settle(a)) => cli::exit(cli::settle::run(&a)),
         Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),
         Some(Cmd::Chart(a)) => cli::exit(cli::chart::run(&a)),
+        Some(Cmd::ChartMerge(a)) => cli::exit(cli::chart::run_merge(&a)),
         Some(Cmd::PlotManeuver(a)) => cli::exit(cli::plot_maneuver::run(&a)),
         Some(Cmd::Node(a)) => dragline::node::run::main(&a, ros),
         Some(Cmd::BagInfo(a)) => cli::exit(cli::bag_info::run(&a)),

@@ -27,11 +27,14 @@
 
 pub mod compare;
 pub mod lengths;
+mod nulls;
 pub mod point;
+pub mod shard;
 pub mod sweep;
 pub mod table;
 
 pub use compare::{compare, Comparison, CycleAgreement, Difference, PredictError, Unmatched};
 pub use lengths::{Lengths, LengthsError, MAX_POINTS};
 pub use point::{ChartPoint, SegmentPoint, Status};
+pub use shard::{merge, Part, Shard, ShardError};
 pub use sweep::{run, Chart, ChartError, ChartSpec, Cycle, MachinePoint};

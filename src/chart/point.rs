@@ -1,10 +1,11 @@
 //! One point of a chart: what the rig does at one hoist and drag length.
 
+use super::nulls;
 use crate::settle::{Equilibrium, Method};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a point ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
     /// At rest (docs/model.md §7) and a state the rig can take.
@@ -27,14 +28,17 @@ impl Status {
 }
 
 /// One segment's loads at a point (N).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SegmentPoint {
     pub name: String,
     /// Tension of the first element, at the segment's `from` end (N).
+    #[serde(deserialize_with = "nulls::number")]
     pub tension_start_n: f64,
     /// Tension of the last element, at the `to` end (N).
+    #[serde(deserialize_with = "nulls::number")]
     pub tension_end_n: f64,
     /// Largest element tension (N).
+    #[serde(deserialize_with = "nulls::number")]
     pub tension_max_n: f64,
     /// Some element is not stretched.
     pub slack: bool,
@@ -43,30 +47,40 @@ pub struct SegmentPoint {
 }
 
 /// The equilibrium at one hoist and drag length.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartPoint {
     /// Commanded hoist rope length from the drum (m).
+    #[serde(deserialize_with = "nulls::number")]
     pub hoist_m: f64,
     /// Commanded drag rope length from the drum (m).
+    #[serde(deserialize_with = "nulls::number")]
     pub drag_m: f64,
     /// Boom azimuth (rad).
+    #[serde(deserialize_with = "nulls::number")]
     pub azimuth_rad: f64,
     pub status: Status,
     /// Why a point is unreachable or not converged.
     pub message: Option<String>,
     /// Bucket CG (world, m).
+    #[serde(deserialize_with = "nulls::numbers3")]
     pub bucket_cg_m: [f64; 3],
     /// Bucket reference point (world, m).
+    #[serde(deserialize_with = "nulls::numbers3")]
     pub bucket_reference_m: [f64; 3],
     /// Carry angle, lip up positive (deg).
+    #[serde(deserialize_with = "nulls::number")]
     pub carry_angle_deg: f64,
     /// Bucket attitude in the paper's sequence (deg; pitch with the carry-angle sign).
+    #[serde(deserialize_with = "nulls::number")]
     pub pitch_deg: f64,
+    #[serde(deserialize_with = "nulls::number")]
     pub roll_deg: f64,
+    #[serde(deserialize_with = "nulls::number")]
     pub yaw_deg: f64,
     /// Every segment, in the rig's order.
     pub segments: Vec<SegmentPoint>,
     /// Largest net force on any mass at the end, relative to the rig weight.
+    #[serde(deserialize_with = "nulls::number")]
     pub force_residual: f64,
     /// `static` or `dynamic`.
     pub method: Method,

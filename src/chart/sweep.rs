@@ -1,5 +1,6 @@
 //! The sweep: one warm-started `Simulator` per hoist length, the hoist lengths in parallel.
 
+use super::nulls;
 use super::point::ChartPoint;
 use crate::ranges::DEFAULT_MAX_WALL_S;
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
@@ -8,7 +9,7 @@ use crate::statics::StaticOptions;
 use crate::units::FT;
 use crate::wall::WallBudget;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What to chart.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,21 +57,22 @@ impl ChartSpec {
 }
 
 /// A machine point (boom point, fairlead) at the chart's azimuth (world, m).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MachinePoint {
     pub name: String,
+    #[serde(deserialize_with = "nulls::numbers3")]
     pub position_m: [f64; 3],
 }
 
 /// The points of one hoist length, in sweep order.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cycle {
     pub hoist_m: f64,
     pub points: Vec<ChartPoint>,
 }
 
 /// A pose chart.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Chart {
     pub method: Method,
     pub azimuth_rad: f64,

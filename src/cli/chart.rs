@@ -1,5 +1,7 @@
 //! `dragline chart`: the static pose chart over lists or ranges of hoist and drag lengths,
 //! written as CSV (the columns of `dragline::chart::table`), JSON and pictures (SVG and PNG).
+//! `--shard K/N` runs one block of the cycles and writes a shard file; `dragline chart-merge`
+//! joins a whole set of them into the very files one unsharded run writes.
 
 use super::common::{checked, method_parser, PayloadArgs, RigArgs, TypedCommand};
 use super::progress::Progress;
@@ -7,8 +9,8 @@ use super::units::{angle_arg, lengths_arg, Typed, FT};
 use super::Failure;
 use clap::Args;
 use dragline::chart::{
-    compare, run as run_chart, Chart, ChartError, ChartPoint, ChartSpec, Comparison, Lengths,
-    Status,
+    compare, merge, run as run_chart, Chart, ChartError, ChartPoint, ChartSpec, Comparison,
+    Lengths, Part, Shard, Status,
 };
 use dragline::measured::MeasuredPose;
 use dragline::plot::chart::MeasuredMark;
@@ -16,7 +18,7 @@ use dragline::plot::chart::{CarryFigure, PoseFigure, TensionFigure};
 use dragline::plot::save;
 use dragline::ranges::{DEFAULT_MAX_WALL_S, MAX_WALL};
 use dragline::settle::Method;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -58,17 +60,54 @@ pub struct ChartArgs {
     /// `carry_angle_deg`; cells may carry units, `31ft`, `-65deg`).
     #[arg(long, value_name = "FILE.csv")]
     pub measured: Option<PathBuf>,
+    /// Run only shard K of N: a contiguous block of the cycles (hoist lengths), written to
+    /// `chart-shard-K-of-N.json` in --out for `dragline chart-merge` (for batch engines:
+    /// Slurm job arrays, Kubernetes indexed jobs).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
 }
+
+#[derive(Debug, Args)]
+pub struct ChartMergeArgs {
+    /// Shard files of one chart (`chart-shard-K-of-N.json`), or directories holding them.
+    #[arg(required = true, value_name = "SHARD")]
+    pub shards: Vec<PathBuf>,
+    /// Directory for chart.csv, chart.json and the pictures (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Measured poses to draw over the chart and compare with it (as `dragline chart`).
+    #[arg(long, value_name = "FILE.csv")]
+    pub measured: Option<PathBuf>,
+}
+
+/// What a chart was run on: the same in every shard of one chart.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct ChartRun {
+    rig: String,
+    rig_name: String,
+    preset: String,
+    hoist_m: Vec<f64>,
+    drag_m: Vec<f64>,
+}
+
+/// A shard file (`chart-shard-K-of-N.json`, schema `dragline-chart-shard/1`).
+#[derive(Debug, Serialize, Deserialize)]
+struct ShardFile {
+    schema: String,
+    shard: Shard,
+    run: ChartRun,
+    /// The chart of this shard's cycles only.
+    chart: Chart,
+}
+
+const SHARD_SCHEMA: &str = "dragline-chart-shard/1";
 
 /// The JSON document (`chart.json`).
 #[derive(Serialize)]
 struct ChartOutput<'a> {
     schema: &'static str,
-    rig: String,
-    rig_name: &'a str,
-    preset: &'a str,
-    hoist_m: &'a [f64],
-    drag_m: &'a [f64],
+    #[serde(flatten)]
+    run: &'a ChartRun,
     counts: Counts,
     /// Against `--measured`, if given.
     comparison: Option<&'a Comparison>,
@@ -185,19 +224,41 @@ fn threads(a: &ChartArgs) -> Result<usize, Failure> {
     }
 }
 
+fn create_dir(out: &Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(out).map_err(|e| {
+        Failure::input(format!(
+            "--out {}: cannot create the directory: {e}",
+            out.display()
+        ))
+    })
+}
+
+fn read_measured(path: Option<&Path>) -> Result<Option<Vec<MeasuredPose>>, Failure> {
+    path.map(|p| {
+        dragline::measured::read(p).map_err(|e| Failure::input(format!("--measured: {e}")))
+    })
+    .transpose()
+}
+
 pub fn run(a: &ChartArgs) -> Result<(), Failure> {
     let (rig, preset) = a.rig.load()?;
     let hoist = expand("hoist", &a.hoist.si)?;
     let drag = expand("drag", &a.drag.si)?;
     let n_threads = threads(a)?;
-    let measured = match &a.measured {
-        Some(p) => {
-            dragline::measured::read(p).map_err(|e| Failure::input(format!("--measured: {e}")))?
-        }
-        None => Vec::new(),
+    if a.shard.is_some() && a.measured.is_some() {
+        return Err(Failure::input(
+            "--measured with --shard: give --measured to `dragline chart-merge` instead",
+        ));
+    }
+    let cycles = match a.shard {
+        Some(s) => s
+            .cycles(hoist.len())
+            .map_err(|e| Failure::input(format!("--shard {s}: {e}")))?,
+        None => 0..hoist.len(),
     };
+    let measured = read_measured(a.measured.as_deref())?;
     let spec = ChartSpec {
-        hoist_m: hoist.clone(),
+        hoist_m: hoist[cycles.clone()].to_vec(),
         drag_m: drag.clone(),
         azimuth_rad: a.azimuth.si,
         payload: a.payload.payload(&rig)?,
@@ -206,14 +267,13 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         rest_hold_s: None,
         max_wall_s: checked("max-wall", a.max_wall, MAX_WALL)?,
     };
-    std::fs::create_dir_all(&a.out).map_err(|e| {
-        Failure::input(format!(
-            "--out {}: cannot create the directory: {e}",
-            a.out.display()
-        ))
-    })?;
+    create_dir(&a.out)?;
+    let shard_text = a
+        .shard
+        .map(|s| format!(", shard {s}: cycles {} to {}", cycles.start + 1, cycles.end))
+        .unwrap_or_default();
     println!(
-        "dragline chart [{}, preset {}, method {}, {n_threads} thread(s)]",
+        "dragline chart [{}, preset {}, method {}, {n_threads} thread(s){shard_text}]",
         a.rig.source(),
         preset.name,
         spec.method.as_str()
@@ -225,45 +285,35 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         .num_threads(n_threads)
         .build()
         .map_err(|e| Failure::other(format!("cannot start {n_threads} threads: {e}")))?;
-    let progress = ChartProgress::new(hoist.len() * drag.len());
+    let progress = ChartProgress::new(spec.hoist_m.len() * drag.len());
     let t0 = Instant::now();
     let chart = pool
         .install(|| run_chart(&rig, &preset, &spec, &|p| progress.point(p)))
         .map_err(|e| chart_refused(a, e))?;
     let wall = t0.elapsed().as_secs_f64();
     progress.bar.finish();
-    let total = counts(chart.points());
-    let comparison = a.measured.is_some().then(|| compare(&chart, &measured));
-    let marks = comparison
-        .as_ref()
-        .map(|c| marks(&chart, &measured, c))
-        .unwrap_or_default();
-    let csv_path = a.out.join("chart.csv");
-    write(&csv_path, &dragline::chart::table::csv(&chart))?;
-    let doc = ChartOutput {
-        schema: "dragline-chart/1",
-        rig: a.rig.source(),
-        rig_name: &rig.name,
-        preset: &preset.name,
-        hoist_m: &hoist,
-        drag_m: &drag,
-        counts: total,
-        comparison: comparison.as_ref(),
-        chart: &chart,
-    };
-    let json = serde_json::to_string_pretty(&doc).map_err(|e| Failure::other(e.to_string()))?;
-    let json_path = a.out.join("chart.json");
-    write(&json_path, &json)?;
-    let mut files = vec![csv_path, json_path];
-    files.extend(pictures(&chart, &marks, &a.out)?);
     print_summary(&chart, wall);
-    if let Some(c) = &comparison {
-        print_comparison(c);
-    }
+    let run = ChartRun {
+        rig: a.rig.source(),
+        rig_name: rig.name.clone(),
+        preset: preset.name.clone(),
+        hoist_m: hoist,
+        drag_m: drag,
+    };
+    let files = match a.shard {
+        Some(shard) => vec![write_shard(&a.out, shard, run, &chart)?],
+        None => write_outputs(&a.out, &run, &chart, measured.as_deref())?,
+    };
+    finish(&chart, &files)
+}
+
+/// List what was written; exit 4 if a point did not converge.
+fn finish(chart: &Chart, files: &[PathBuf]) -> Result<(), Failure> {
     println!("written:");
-    for f in &files {
+    for f in files {
         println!("  {}", f.display());
     }
+    let total = counts(chart.points());
     if total.not_converged > 0 {
         return Err(Failure::not_converged(format!(
             "{} of {} points did not converge (marked `not_converged` in the outputs, which are written)",
@@ -271,6 +321,145 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         )));
     }
     Ok(())
+}
+
+/// The shard file's name for shard `s`.
+fn shard_name(s: Shard) -> String {
+    format!("chart-shard-{}-of-{}.json", s.index, s.count)
+}
+
+fn write_shard(out: &Path, shard: Shard, run: ChartRun, chart: &Chart) -> Result<PathBuf, Failure> {
+    let doc = ShardFile {
+        schema: SHARD_SCHEMA.into(),
+        shard,
+        run,
+        chart: chart.clone(),
+    };
+    let json = serde_json::to_string_pretty(&doc).map_err(|e| Failure::other(e.to_string()))?;
+    let path = out.join(shard_name(shard));
+    write(&path, &json)?;
+    Ok(path)
+}
+
+/// chart.csv, chart.json and the pictures of a whole chart, compared with `measured` if given.
+fn write_outputs(
+    out: &Path,
+    run: &ChartRun,
+    chart: &Chart,
+    measured: Option<&[MeasuredPose]>,
+) -> Result<Vec<PathBuf>, Failure> {
+    let comparison = measured.map(|m| compare(chart, m));
+    let marks = match (&comparison, measured) {
+        (Some(c), Some(m)) => marks(chart, m, c),
+        _ => Vec::new(),
+    };
+    let csv_path = out.join("chart.csv");
+    write(&csv_path, &dragline::chart::table::csv(chart))?;
+    let doc = ChartOutput {
+        schema: "dragline-chart/1",
+        run,
+        counts: counts(chart.points()),
+        comparison: comparison.as_ref(),
+        chart,
+    };
+    let json = serde_json::to_string_pretty(&doc).map_err(|e| Failure::other(e.to_string()))?;
+    let json_path = out.join("chart.json");
+    write(&json_path, &json)?;
+    let mut files = vec![csv_path, json_path];
+    files.extend(pictures(chart, &marks, out)?);
+    if let Some(c) = &comparison {
+        print_comparison(c);
+    }
+    Ok(files)
+}
+
+/// The shard files named on the command line: files as given, directories' shard files.
+fn shard_paths(given: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
+    let mut paths = Vec::new();
+    for g in given {
+        if !g.is_dir() {
+            paths.push(g.clone());
+            continue;
+        }
+        let entries = std::fs::read_dir(g).map_err(|e| {
+            Failure::input(format!("{}: cannot list the directory: {e}", g.display()))
+        })?;
+        let mut found: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("chart-shard-") && n.ends_with(".json"))
+            })
+            .collect();
+        if found.is_empty() {
+            return Err(Failure::input(format!(
+                "{}: no chart-shard-K-of-N.json in this directory (written by `dragline chart --shard K/N`)",
+                g.display()
+            )));
+        }
+        found.sort();
+        paths.extend(found);
+    }
+    Ok(paths)
+}
+
+fn read_shard(path: &Path) -> Result<ShardFile, Failure> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))?;
+    let doc: ShardFile = serde_json::from_str(&text).map_err(|e| {
+        Failure::input(format!(
+            "{}: not a chart shard file ({e}); shard files are written by `dragline chart --shard K/N`",
+            path.display()
+        ))
+    })?;
+    if doc.schema != SHARD_SCHEMA {
+        return Err(Failure::input(format!(
+            "{}: schema `{}`, expected `{SHARD_SCHEMA}`",
+            path.display(),
+            doc.schema
+        )));
+    }
+    Ok(doc)
+}
+
+/// `dragline chart-merge`: a whole set of shards into one chart's files.
+pub fn run_merge(a: &ChartMergeArgs) -> Result<(), Failure> {
+    let paths = shard_paths(&a.shards)?;
+    let mut docs = Vec::with_capacity(paths.len());
+    for p in &paths {
+        docs.push((p, read_shard(p)?));
+    }
+    let measured = read_measured(a.measured.as_deref())?;
+    let run = docs
+        .first()
+        .map(|(_, d)| d.run.clone())
+        .ok_or_else(|| Failure::input("no shard file given"))?;
+    if let Some((p, d)) = docs.iter().find(|(_, d)| d.run != run) {
+        return Err(Failure::input(format!(
+            "{} (shard {}) charts another grid, rig or preset than {}: merge the shards of one chart",
+            p.display(),
+            d.shard,
+            paths[0].display()
+        )));
+    }
+    let parts = docs
+        .into_iter()
+        .map(|(_, d)| Part {
+            shard: d.shard,
+            chart: d.chart,
+        })
+        .collect();
+    let chart = merge(&run.hoist_m, parts).map_err(|e| Failure::input(e.to_string()))?;
+    create_dir(&a.out)?;
+    println!(
+        "dragline chart-merge [{}, preset {}, {} shard file(s)]",
+        run.rig,
+        run.preset,
+        paths.len()
+    );
+    let files = write_outputs(&a.out, &run, &chart, measured.as_deref())?;
+    finish(&chart, &files)
 }
 
 /// Why the chart could not run, naming the flag for a value the rig refuses.

@@ -2,10 +2,10 @@
 //! the settle loop's rest check. One name for the choice the command line (`--method`), the
 //! chart, the node (its `engine` parameter), the replay and every report make.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The settle method. Serializes (and parses, and prints) as `dynamic` or `static`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// The paper's damped RK4 settle loop (docs/model.md §5-§7), from a slack start or from the
