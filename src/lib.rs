@@ -23,6 +23,8 @@ pub mod wall;
 pub mod node;
 #[cfg(feature = "cli")]
 pub mod plot;
+#[cfg(feature = "python")]
+pub mod python;
 #[cfg(feature = "node")]
 pub mod record;
 #[cfg(feature = "node")]
