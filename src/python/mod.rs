@@ -8,7 +8,9 @@ use crate::answer;
 use crate::chart::table::{columns, Cells};
 use crate::chart::{run as run_chart, ChartError, ChartSpec, Lengths, Shard};
 use crate::ranges::{OutOfRange, MAX_WALL};
-use crate::rig::{load_rig_file, parse_rig, reference_rig, Payload, RigSpec, REFERENCE_RIG_YAML};
+use crate::rig::{
+    load_rig_file, parse_rig, reference_rig, ArtificialPreset, Payload, RigSpec, REFERENCE_RIG_YAML,
+};
 use crate::settle::{find_preset, Command, CommandError, Method};
 use nalgebra::Vector3;
 use pyo3::create_exception;
@@ -179,9 +181,22 @@ fn arg_name(field: &str) -> &'static str {
     }
 }
 
-fn method(name: &str) -> PyResult<Method> {
-    name.parse::<Method>()
-        .map_err(|e| InputError::new_err(format!("method {e}")))
+/// The options both engines take, checked: the preset and the method by name, the wall budget.
+fn engine_options(
+    py: Python<'_>,
+    rig: &RigSpec,
+    method_name: &str,
+    preset: Option<&str>,
+    max_wall: f64,
+) -> PyResult<(ArtificialPreset, Method)> {
+    let preset = find_preset(rig, preset).map_err(|e| InputError::new_err(e.to_string()))?;
+    let method = method_name
+        .parse::<Method>()
+        .map_err(|e| InputError::new_err(format!("method {e}")))?;
+    MAX_WALL
+        .check(max_wall)
+        .map_err(|e| range_error(py, "max_wall", e))?;
+    Ok((preset, method))
 }
 
 fn payload(rig: &RigSpec, mass: Option<f64>, cg: Option<[f64; 3]>) -> Option<Payload> {
@@ -209,8 +224,7 @@ fn settle(
     max_wall: f64,
 ) -> PyResult<String> {
     let spec = rig.spec.clone();
-    let m = method(method_name)?;
-    let preset = find_preset(&spec, preset).map_err(|e| InputError::new_err(e.to_string()))?;
+    let (preset, m) = engine_options(py, &spec, method_name, preset, max_wall)?;
     let cmd = Command {
         hoist_length_m: hoist,
         drag_length_m: drag,
@@ -219,9 +233,6 @@ fn settle(
     };
     cmd.validate(&spec.limits)
         .map_err(|e| input_error(py, &e, arg_name(e.field)))?;
-    MAX_WALL
-        .check(max_wall)
-        .map_err(|e| range_error(py, "max_wall", e))?;
     let name = spec.name.clone();
     let eq = py
         .detach(|| answer::settle(spec, preset, &cmd, m, max_wall, &|_| {}))
@@ -261,10 +272,7 @@ fn chart<'py>(
     threads: usize,
 ) -> PyResult<Vec<(String, Bound<'py, PyAny>)>> {
     let spec = &rig.spec;
-    let preset = find_preset(spec, preset).map_err(|e| InputError::new_err(e.to_string()))?;
-    MAX_WALL
-        .check(max_wall)
-        .map_err(|e| range_error(py, "max_wall", e))?;
+    let (preset, m) = engine_options(py, spec, method_name, preset, max_wall)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     if threads == 0 || threads > cores {
         return Err(InputError::new_err(format!(
@@ -276,7 +284,7 @@ fn chart<'py>(
         drag_m: lengths("drag", drag)?,
         azimuth_rad: azimuth,
         payload: payload(spec, payload_mass, payload_cg),
-        method: method(method_name)?,
+        method: m,
         rest_hold_s: None,
         max_wall_s: max_wall,
     };

@@ -113,9 +113,8 @@ def settle(
     if result.status == "unreachable":
         raise UnreachableError(result.message or "unreachable", result)
     if result.status == "not_converged":
-        raise NotConvergedError(
-            f"{result.message}: raise max_wall, or try method='static'", result
-        )
+        hint = "raise max_wall" + (", or try method='static'" if method == "dynamic" else "")
+        raise NotConvergedError(f"{result.message}: {hint}", result)
     return result
 
 
