@@ -8,6 +8,7 @@ import json
 import os
 import pickle
 import subprocess
+import sys
 import threading
 import time
 
@@ -242,3 +243,32 @@ def test_help_gives_the_units():
     for unit in ["(m)", "(rad)", "(kg)", "(s)", "in N"]:
         assert unit in doc, unit
     assert "(m)" in dragline.chart.__doc__
+
+
+def test_the_wheel_holds_the_package_and_settles_alike(tmp_path):
+    """The wheel `maturin build --release --out target/wheels` made (.ci/run builds it) holds
+    this checkout's Python files, the stubs and the native module, and works on its own."""
+    import glob
+    import zipfile
+
+    root = os.path.join(os.path.dirname(__file__), "..", "..")
+    wheels = glob.glob(os.path.join(root, "target", "wheels", "dragline-*-abi3-*.whl"))
+    assert wheels, "no wheel: build it with maturin build --release --out target/wheels"
+    with zipfile.ZipFile(max(wheels, key=os.path.getmtime)) as z:
+        names = set(z.namelist())
+        src = os.path.join(root, "src", "python", "dragline")
+        for f in os.listdir(src):
+            if f.endswith((".py", ".pyi", ".typed")):
+                with open(os.path.join(src, f), "rb") as mine:
+                    assert z.read(f"dragline/{f}") == mine.read(), f"{f} in the wheel is stale"
+        assert "dragline/_core.abi3.so" in names, names
+        z.extractall(tmp_path)
+    code = (
+        "import dragline, json; assert dragline.__file__.startswith(%r);"
+        "print(json.dumps(dragline.settle(8.5, 4.0, method='static').to_dict()['pose']))"
+        % str(tmp_path)
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "PYTHONPATH": str(tmp_path)}, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout) == dragline.settle(8.5, 4.0, method="static").to_dict()["pose"]
