@@ -5,6 +5,8 @@
 //! only with `DRAGLINE_RECORD_KILL_CHILD` set), reads its progress from stdout, and kills it
 //! with SIGKILL.
 
+mod common;
+
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 use std::sync::Arc;
@@ -107,11 +109,11 @@ fn kill9_leaves_a_bag_readable_up_to_the_last_second() {
     let status = child.wait().expect("wait");
     assert!(!status.success(), "killed, not exited: {status}");
 
-    let files: Vec<_> = std::fs::read_dir(dir.path())
-        .expect("bag dir")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .collect();
+    let files = common::run_files(dir.path());
     assert_eq!(files.len(), 1, "{files:?}");
+    // Killed before it could finish: no metadata.yaml (bag-info --reindex writes it).
+    let run = files[0].parent().expect("run directory");
+    assert!(!run.join("metadata.yaml").exists());
     let reader = BagReader::open(&files[0]).expect("a killed bag still opens");
     assert!(!reader.is_complete(), "no summary after kill -9");
     let mut messages = reader.messages(&TopicFilter::all()).expect("messages");

@@ -83,24 +83,9 @@ fn read_all(path: &Path) -> (Vec<BagMessage>, Vec<BagWarning>) {
     (out, warnings)
 }
 
+/// The run's `.mcap` files under the recorder's directory, in roll-over order.
 fn bag_files(dir: &Path) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("read bag dir")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "mcap"))
-        .collect();
-    // `{stem}_{index}.mcap`: sort by the index, numerically.
-    files.sort_by_key(|p| {
-        let stem = p
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        stem.rsplit('_')
-            .next()
-            .and_then(|i| i.parse::<u32>().ok())
-            .unwrap_or(u32::MAX)
-    });
-    files
+    common::run_files(dir)
 }
 
 fn wait_until(timeout: Duration, mut done: impl FnMut() -> bool) -> bool {

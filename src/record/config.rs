@@ -9,9 +9,12 @@ use crate::record::writer::BagWriteOptions;
 /// How and where to record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecorderConfig {
-    /// Directory of the bag files, created if missing. Default `./bags`.
+    /// Directory under which each run gets its bag directory, as rosbag2 lays one out:
+    /// `{directory}/{prefix}_{UTC start}/` holding the run's `.mcap` files and, once the run
+    /// is finished, `metadata.yaml` (`record::rosbag2`). Created if missing. Default `./bags`.
     pub directory: PathBuf,
-    /// File name prefix: files are `{prefix}_{UTC start}_{index}.mcap`. Default `dragline`.
+    /// Name prefix: the run directory is `{prefix}_{UTC start}` and its files
+    /// `{prefix}_{UTC start}_{index}.mcap`. Default `dragline`.
     pub file_prefix: String,
     /// Queue capacity, in messages. Default 10 000 (about 10 s of the node's output at 1 kHz).
     pub queue_capacity_messages: usize,

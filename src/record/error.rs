@@ -75,6 +75,22 @@ pub enum RecordError {
         /// The file that was open, if any.
         path: Option<PathBuf>,
     },
+    /// A bag directory could not be listed.
+    #[error("cannot list bag directory {path}: {source}")]
+    ListDir {
+        /// The directory.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: io::Error,
+    },
+    /// A bag directory's `metadata.yaml` could not be written (its `.mcap` files are whole).
+    #[error("cannot write {path}: {source}; the bag files are intact: `dragline bag-info --reindex` on their directory writes it once that is possible")]
+    WriteMetadata {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: io::Error,
+    },
     /// A bag file could not be opened or read.
     #[error("cannot read bag file {path}: {source}")]
     Open {

@@ -18,6 +18,7 @@ mod qos;
 mod queue;
 mod reader;
 mod recorder;
+pub mod rosbag2;
 mod scan;
 mod status;
 mod topic;

@@ -11,6 +11,8 @@ pub const ROS2MSG_SCHEMA_ENCODING: &str = "ros2msg";
 pub const CDR_MESSAGE_ENCODING: &str = "cdr";
 /// The channel metadata key rosbag2 stores each topic's offered QoS under.
 pub const OFFERED_QOS_PROFILES_KEY: &str = "offered_qos_profiles";
+/// The channel metadata key rosbag2 stores each topic's type hash (`RIHS01_...`) under.
+pub const TOPIC_TYPE_HASH_KEY: &str = "topic_type_hash";
 
 /// The line rosbag2 puts between the definitions of nested types: exactly 80 `=`.
 pub const DEFINITION_SEPARATOR: &str =
@@ -85,6 +87,8 @@ pub struct BagTopic {
     pub definition: String,
     /// The `offered_qos_profiles` YAML, if the channel has it.
     pub offered_qos_profiles: Option<String>,
+    /// The `topic_type_hash` (`RIHS01_...`), if the channel has it.
+    pub type_hash: Option<String>,
 }
 
 impl BagTopic {
@@ -108,6 +112,7 @@ impl BagTopic {
                 .map(|s| String::from_utf8_lossy(&s.data).into_owned())
                 .unwrap_or_default(),
             offered_qos_profiles: channel.metadata.get(OFFERED_QOS_PROFILES_KEY).cloned(),
+            type_hash: channel.metadata.get(TOPIC_TYPE_HASH_KEY).cloned(),
         }
     }
 

@@ -3,6 +3,7 @@
 //! duration, retries after a write failure, and publishes what it did for the status.
 
 use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, TryRecvError};
 use std::sync::Arc;
@@ -12,6 +13,7 @@ use crate::record::config::RecorderConfig;
 use crate::record::error::RecordError;
 use crate::record::naming::{bag_file_path, run_stem};
 use crate::record::queue::{lock, QueuedMessage, Request, Shared, WriterSide};
+use crate::record::rosbag2::RunMetadata;
 use crate::record::status::RecorderState;
 use crate::record::topic::TopicInfo;
 use crate::record::writer::{BagWriter, ChannelId};
@@ -34,7 +36,8 @@ struct TopicState {
 pub(crate) struct WriterTask {
     config: RecorderConfig,
     start_unix_ns: u64,
-    stem: Option<String>,
+    /// The run's directory and file stem, once the first file is opened.
+    run: Option<(PathBuf, String)>,
     next_index: u32,
     rx: Receiver<Request>,
     shared: Arc<Shared>,
@@ -63,7 +66,7 @@ impl WriterTask {
         WriterTask {
             config,
             start_unix_ns,
-            stem: None,
+            run: None,
             next_index: 0,
             rx,
             shared,
@@ -348,40 +351,61 @@ impl WriterTask {
         }
     }
 
-    fn try_open(&mut self) -> Result<BagWriter, RecordError> {
-        let dir = &self.config.directory;
-        std::fs::create_dir_all(dir).map_err(|source| RecordError::CreateDir {
-            path: dir.clone(),
+    /// The run's directory and file stem, `{directory}/{prefix}_{UTC start}` (with `-N`
+    /// added if another run started in the same second), created on the first call.
+    fn run_dir(&mut self) -> Result<(PathBuf, String), RecordError> {
+        if let Some(run) = &self.run {
+            return Ok(run.clone());
+        }
+        let base_dir = &self.config.directory;
+        std::fs::create_dir_all(base_dir).map_err(|source| RecordError::CreateDir {
+            path: base_dir.clone(),
             source,
         })?;
         let base = run_stem(&self.config.file_prefix, self.start_unix_ns);
+        let mut attempt = 0;
+        loop {
+            let stem = match attempt {
+                0 => base.clone(),
+                n => format!("{base}-{n}"),
+            };
+            let dir = base_dir.join(&stem);
+            match std::fs::create_dir(&dir) {
+                Ok(()) => {
+                    self.run = Some((dir.clone(), stem.clone()));
+                    return Ok((dir, stem));
+                }
+                Err(e)
+                    if e.kind() == std::io::ErrorKind::AlreadyExists
+                        && attempt + 1 < NAME_ATTEMPTS =>
+                {
+                    attempt += 1;
+                }
+                Err(source) => return Err(RecordError::CreateDir { path: dir, source }),
+            }
+        }
+    }
+
+    fn try_open(&mut self) -> Result<BagWriter, RecordError> {
+        let (dir, stem) = self.run_dir()?;
         let mut index = self.next_index;
         let mut attempt = 0;
-        let (mut writer, stem) = loop {
-            let stem = match &self.stem {
-                Some(stem) => stem.clone(),
-                // Another run started in the same second: add a suffix rather than overwrite.
-                None if attempt == 0 => base.clone(),
-                None => format!("{base}-{attempt}"),
-            };
-            let path = bag_file_path(dir, &stem, index);
+        let mut writer = loop {
+            let path = bag_file_path(&dir, &stem, index);
             match BagWriter::create(&path, &self.config.write) {
-                Ok(writer) => break (writer, stem),
+                Ok(writer) => break writer,
                 Err(RecordError::CreateFile { source, .. })
                     if source.kind() == std::io::ErrorKind::AlreadyExists
                         && attempt + 1 < NAME_ATTEMPTS =>
                 {
                     attempt += 1;
-                    if self.stem.is_some() {
-                        index += 1;
-                    }
+                    index += 1;
                 }
                 Err(err) => return Err(err),
             }
         };
         match self.prepare(&mut writer) {
             Ok(()) => {
-                self.stem = Some(stem);
                 self.next_index = index + 1;
                 Ok(writer)
             }
@@ -392,6 +416,18 @@ impl WriterTask {
                 let _ = std::fs::remove_file(path);
                 Err(err)
             }
+        }
+    }
+
+    /// Writes the run directory's `metadata.yaml` from its files, as rosbag2 does on close. A
+    /// failure (a full disk) is recorded in the status; the files themselves are whole.
+    fn write_run_metadata(&mut self) {
+        let Some((dir, _)) = self.run.clone() else {
+            return;
+        };
+        let written = RunMetadata::from_files(&dir, &self.side.files).and_then(|m| m.write(&dir));
+        if let Err(err) = written {
+            self.record_error(Arc::new(err));
         }
     }
 
@@ -472,6 +508,7 @@ impl WriterTask {
         }
         self.apply_metadata();
         let result = self.close_current();
+        self.write_run_metadata();
         self.side.state = RecorderState::Finished;
         self.publish();
         result

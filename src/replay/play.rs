@@ -381,6 +381,7 @@ mod tests {
             schema_encoding: "ros2msg".into(),
             definition: String::new(),
             offered_qos_profiles: Some(offered_qos_profiles_yaml(&[qos.recorded()], style)),
+            type_hash: None,
         }
     }
 

@@ -20,3 +20,25 @@ pub mod node;
 pub mod paper;
 pub mod peer;
 pub mod prereq;
+
+#[cfg(feature = "node")]
+/// The `.mcap` files of the one run the recorder wrote under `dir` (its bag directory
+/// `dir/<prefix>_<UTC start>/`), in roll-over order; empty when there is no run directory.
+pub fn run_files(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let runs: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|p| p.is_dir())
+                .collect()
+        })
+        .unwrap_or_default();
+    assert!(
+        runs.len() <= 1,
+        "more than one run directory in {}: {runs:?}",
+        dir.display()
+    );
+    runs.first()
+        .map(|r| dragline::record::rosbag2::bag_files(r).expect("list the run directory"))
+        .unwrap_or_default()
+}
