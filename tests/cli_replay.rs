@@ -443,11 +443,14 @@ fn files_that_are_not_replayable_bags_are_refused_with_exit_code_2() {
     b.drag("/a", T0_NS, T0_NS, 4.4);
     b.drag("/b", T0_NS + 1, T0_NS + 1, 4.4);
     b.finish();
+    // A directory is a bag directory; one without .mcap files is refused.
+    let no_bag = tmp(&dir, "no-bag");
+    std::fs::create_dir(&no_bag).expect("mkdir");
     for (path, needle) in [
         (&text, "not an MCAP file"),
         (&empty, "empty file"),
         (&missing, "missing.mcap"),
-        (&dir.path().to_path_buf(), "directory"),
+        (&no_bag, "a directory without any .mcap file"),
         (&nothing, "no command and no state messages"),
         (&two, "--namespace"),
     ] {

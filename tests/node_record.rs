@@ -83,16 +83,9 @@ fn unix_ns() -> u64 {
         .unwrap_or(0)
 }
 
-/// The `.mcap` files in `dir`, by name (= by roll-over index within a run).
+/// The `.mcap` files of the run directory in `dir`, by roll-over index (names checked).
 fn bag_files(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|r| {
-            r.filter_map(Result::ok)
-                .map(|e| e.path())
-                .filter(|p| p.extension().is_some_and(|e| e == "mcap"))
-                .collect()
-        })
-        .unwrap_or_default();
+    let mut v = common::run_files(dir);
     v.sort_by_key(|p| file_index(p));
     v
 }
@@ -239,6 +232,21 @@ fn assert_output_matches(topic: &str, bag: &[Value], seen: &[(f64, Value)], stop
     }
 }
 
+/// `dragline ARGS` (the binary under test), which must succeed; its stdout.
+fn dragline_cli(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_dragline"))
+        .args(args)
+        .output()
+        .expect("run dragline");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "dragline {args:?}: {text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text
+}
+
 fn tmpdir() -> tempfile::TempDir {
     tempfile::Builder::new()
         .prefix("node_record")
@@ -323,10 +331,26 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     let t_end = unix_ns();
     let stop_ns = ns_of(f64_of(&peer.values("done")[0]));
 
-    // One finished file, named by the start time.
+    // One finished file, named by the start time, in the run's bag directory with its
+    // metadata.yaml, which `dragline bag-info` and `rosbags` read.
     let files = bag_files(&bags);
     assert_eq!(files.len(), 1, "{files:?}");
     assert_eq!(file_index(&files[0]), 0);
+    let run_dir = files[0].parent().expect("run directory").to_path_buf();
+    assert!(
+        run_dir.join("metadata.yaml").is_file(),
+        "no metadata.yaml after SIGTERM"
+    );
+    let info = dragline_cli(&["bag-info", run_dir.to_str().expect("utf-8")]);
+    assert!(info.contains("messages, as the files hold"), "{info}");
+    let rosbags = rosbags_check(&run_dir);
+    if !rosbags.is_null() {
+        // The ~/settle call's request and reply are in the files, and only they fail.
+        for t in SERVICE_TOPICS {
+            assert_eq!(rosbags["metadata"]["topics"][t]["count"], 1, "{t}");
+            assert!(rosbags["decoded"]["errors"][t].is_string(), "{t}");
+        }
+    }
     let bag = read_bag(&files, false);
     let file = &bag["files"][0];
     assert_eq!(file["summary"], true);
@@ -516,6 +540,77 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     }
 }
 
+/// The service topics, which `rosbags` cannot decode until services are recorded as Jazzy
+/// service events (`_service_event`; issue 10): the check names them so that any other topic
+/// failing is caught.
+const SERVICE_TOPICS: [&str; 2] = [SETTLE_REQUEST, SETTLE_REPLY];
+
+/// tests/python/rosbag2_check.py on a run directory: the `rosbags` library opens it as a
+/// rosbag2 bag (its `Reader` parses metadata.yaml, `AnyReader` decodes from the bag's own
+/// schemas). Checks that metadata.yaml says what the files hold (per topic, per file and in
+/// all, counted by the independent `mcap` reader) and that every message of every topic but
+/// the service topics decodes. Returns the report.
+fn rosbags_check(run_dir: &Path) -> Value {
+    let script = format!(
+        "{}/tests/python/rosbag2_check.py",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(run_dir)
+        .output()
+        .expect("run python3");
+    let err = String::from_utf8_lossy(&out.stderr);
+    if out.status.code() == Some(2) && !prereq::python_missing(&err, "rosbags") {
+        return Value::Null;
+    }
+    assert!(out.status.success(), "rosbag2_check.py failed: {err}");
+    let r: Value = serde_json::from_slice(&out.stdout).expect("rosbag2_check.py JSON");
+    let m = &r["metadata"];
+    assert_eq!(m["version"], 9);
+    assert_eq!(m["storage"], "mcap");
+    assert_eq!(m["ros_distro"], "jazzy");
+    let files = r["files"].as_object().expect("files");
+    let names: Vec<&String> = files.keys().collect();
+    assert_eq!(m["files"].as_array().map(Vec::len), Some(names.len()));
+    assert_eq!(m["relative_file_paths"], m["files"]);
+    let in_files: u64 = files.values().filter_map(|f| f["count"].as_u64()).sum();
+    assert!(in_files > 0);
+    assert_eq!(
+        m["message_count"].as_u64(),
+        Some(in_files),
+        "metadata.yaml vs the files"
+    );
+    let topics = m["topics"].as_object().expect("topics");
+    for (topic, t) in topics {
+        let counted: u64 = files
+            .values()
+            .filter_map(|f| f["topics"][topic.as_str()].as_u64())
+            .sum();
+        assert_eq!(
+            t["count"].as_u64(),
+            Some(counted),
+            "{topic}: metadata.yaml vs the files"
+        );
+        assert_eq!(t["qos_profiles"], 1, "{topic}");
+        assert_eq!(t["serialization_format"], "cdr", "{topic}");
+        if SERVICE_TOPICS.contains(&topic.as_str()) {
+            continue;
+        }
+        assert_eq!(
+            r["decoded"]["counts"][topic.as_str()].as_u64().unwrap_or(0),
+            counted,
+            "{topic}: rosbags decoded {} of {counted} ({})",
+            r["decoded"]["counts"][topic.as_str()],
+            r["decoded"]["errors"][topic.as_str()]
+        );
+    }
+    for (topic, e) in r["decoded"]["errors"].as_object().expect("errors") {
+        assert!(SERVICE_TOPICS.contains(&topic.as_str()), "{topic}: {e}");
+    }
+    r
+}
+
 /// Equal JSON, numbers compared as f64 (JavaScript writes 1.0 as `1`).
 fn same_json(a: &Value, b: &Value) -> bool {
     match (a, b) {
@@ -607,6 +702,31 @@ fn sigkill_leaves_a_bag_readable_up_to_the_last_second() {
         (kill_ns - last_log) / 1_000_000
     );
     assert_eq!(bag["files"][0]["metadata"][0]["name"], "dragline");
+    // Killed: no metadata.yaml. `bag-info --reindex` rewrites the file with a summary (the
+    // original kept) and writes metadata.yaml; then `rosbags` reads every recovered message.
+    let run_dir = files[0].parent().expect("run directory").to_path_buf();
+    assert!(!run_dir.join("metadata.yaml").exists());
+    let run = run_dir.to_str().expect("utf-8");
+    assert!(dragline_cli(&["bag-info", run]).contains("none readable"));
+    let reindexed = dragline_cli(&["bag-info", "--reindex", run]);
+    assert!(
+        reindexed.contains("had no summary: rewritten"),
+        "{reindexed}"
+    );
+    let recovered: usize = by_topic(&bag).values().map(Vec::len).sum();
+    let rosbags = rosbags_check(&run_dir);
+    if !rosbags.is_null() {
+        assert_eq!(
+            rosbags["metadata"]["message_count"].as_u64(),
+            Some(recovered as u64)
+        );
+    }
+    let orig = run_dir.join(format!(
+        "{}.orig",
+        files[0].file_name().and_then(|n| n.to_str()).expect("name")
+    ));
+    assert!(orig.is_file(), "the original is kept");
+    assert!(dragline_cli(&["bag-info", run]).contains("as the files hold"));
     // Everything the peer received more than 1.1 s before the kill is in the bag, in order.
     let rx = peer_lines(&peer, "rx");
     let mut compared = 0;
@@ -722,7 +842,37 @@ fn files_roll_over_by_duration_without_losing_a_message() {
         return;
     }
     let _serial = serial();
-    let (_dir, _, bag) = roll_over_run(63, "max_bag_duration:=1.5");
+    let (_dir, files, bag) = roll_over_run(63, "max_bag_duration:=1.5");
+    // One run directory: metadata.yaml lists every file in roll-over order, `rosbags` reads
+    // them all, and `dragline replay` replays the directory as one recording.
+    let run_dir = files[0].parent().expect("run directory").to_path_buf();
+    let rosbags = rosbags_check(&run_dir);
+    if !rosbags.is_null() {
+        let names: Vec<String> = files
+            .iter()
+            .filter_map(|f| f.file_name().and_then(|n| n.to_str()).map(String::from))
+            .collect();
+        assert_eq!(rosbags["metadata"]["files"], serde_json::json!(names));
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_dragline"))
+        .args(["replay", "--json"])
+        .arg(&run_dir)
+        .output()
+        .expect("run dragline replay");
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "replay JSON ({e}): {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    assert_eq!(out.status.code(), Some(0), "{j:#}");
+    assert_eq!(j["status"], "match", "{j:#}");
+    // Every command message of every file (the peer's hoist and drag commands).
+    let topics = by_topic(&bag);
+    let sent = topics.get(HOIST_CMD).map_or(0, Vec::len) + topics.get(DRAG_CMD).map_or(0, Vec::len);
+    assert!(sent >= 2);
+    assert_eq!(j["commands"]["messages"], sent, "{:#}", j["commands"]);
+    assert!(j["run"]["matched"].as_u64() >= Some(2), "{:#}", j["run"]);
     for f in bag["files"].as_array().expect("files") {
         let s = &f["statistics"];
         let span = s["message_end_time"].as_u64().unwrap_or(0)

@@ -29,17 +29,9 @@ use dragline::settle::maneuver::paper_start;
 use dragline::settle::Simulator;
 use serde_json::Value;
 
+/// The run's `.mcap` files under the node's bag directory, in roll-over order.
 fn bags_in(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|d| {
-            d.filter_map(Result::ok)
-                .map(|e| e.path())
-                .filter(|p| p.extension().is_some_and(|x| x == "mcap"))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
+    common::run_files(dir)
 }
 
 #[test]
@@ -75,9 +67,11 @@ fn the_nodes_bag_of_the_paper_manoeuvre_replays_with_every_equilibrium_matching(
 
     let bags = bags_in(dir.path());
     assert_eq!(bags.len(), 1, "{bags:?}");
+    // The run's bag directory, as a user names it (`dragline replay bags/dragline_<start>`).
+    let run_dir = bags[0].parent().expect("run directory");
     let out = Process::new(env!("CARGO_BIN_EXE_dragline"))
         .arg("replay")
-        .arg(&bags[0])
+        .arg(run_dir)
         .arg("--json")
         .output()
         .expect("run dragline replay");

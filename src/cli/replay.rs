@@ -33,7 +33,9 @@ rig weight): a settle along another path (a command superseded mid-settle) stays
 0.01 deg and 1e-4 of each tension; a replay along the node's own path matches exactly."
 )]
 pub struct ReplayArgs {
-    /// The MCAP bag (from the node, or any rosbag2 MCAP bag with the node's topics and types).
+    /// The bag: a bag directory (as the node records, metadata.yaml and its .mcap files, read
+    /// in roll-over order) or one .mcap file (from the node, or any rosbag2 MCAP bag with the
+    /// node's topics and types).
     pub bag: PathBuf,
     /// Rig file to replay with instead of the rig recorded in the bag's metadata.
     #[arg(long, value_name = "FILE")]
@@ -130,7 +132,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     }
     let tol = a.tolerances()?;
     let content =
-        bag::read(&a.bag, a.namespace.as_deref()).map_err(|e| Failure::input(e.to_string()))?;
+        bag::read_run(&a.bag, a.namespace.as_deref()).map_err(|e| Failure::input(e.to_string()))?;
     let overrides = Overrides {
         rig: match &a.rig {
             Some(p) => Some((Arc::new(load_rig_arg(p)?), p.display().to_string())),
@@ -374,7 +376,17 @@ fn publish(a: &ReplayArgs) -> Result<(), Failure> {
     };
     // `play` checks the options first (PlayOptions::check) and refuses them as input errors.
     let json = a.json;
-    let report = play(&a.bag, &opts, |topics| {
+    let files = bag::run_files(&a.bag).map_err(|e| Failure::input(e.to_string()))?;
+    let [file] = files.as_slice() else {
+        let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        return Err(Failure::input(format!(
+            "{}: --publish plays one file, and this bag directory holds {}: give one of {}",
+            a.bag.display(),
+            files.len(),
+            names.join(", ")
+        )));
+    };
+    let report = play(file, &opts, |topics| {
         if !json {
             eprintln!(
                 "dragline replay --publish: {} topics at rate {}; first message in {} s",

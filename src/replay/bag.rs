@@ -4,7 +4,7 @@
 //! default `/dragline` one; topics the node's interface does not know are listed as warnings.
 
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
@@ -12,6 +12,7 @@ use crate::node::interface;
 use crate::node::msgs::{
     from_cdr, Command as CommandMsg, EquilibriumState, Float64, PoseStamped, RosType,
 };
+use crate::record::rosbag2;
 use crate::record::{BagDamage, BagInfo, BagMetadata, BagReader, RecordError, TopicFilter};
 use crate::replay::compare::{RecordedSegment, RecordedValues};
 use crate::replay::plan::CommandEvent;
@@ -190,6 +191,12 @@ pub enum BagError {
         /// The damage.
         damage: BagDamage,
     },
+    /// A directory given as the bag holds no `.mcap` file.
+    #[error("{path}: a directory without any .mcap file: give a bag directory (as the node records, holding metadata.yaml and its .mcap files) or one .mcap file")]
+    EmptyDirectory {
+        /// The directory.
+        path: String,
+    },
     /// Neither command messages nor recorded equilibria.
     #[error("{path}: no command and no state messages in the bag{detail}: nothing to replay (the node's command topics are <ns>/hoist_length_cmd, drag_length_cmd, boom_azimuth_cmd (std_msgs/msg/Float64) and <ns>/command (dragline_msgs/msg/Command); its answers <ns>/state (dragline_msgs/msg/EquilibriumState))")]
     NothingToReplay {
@@ -204,6 +211,70 @@ pub enum BagError {
 /// its `state` and still belong to it, ns. The node publishes them within microseconds of each
 /// other; two equilibria are seconds apart.
 const GROUP_WINDOW_NS: u64 = 500_000_000;
+
+/// The files of a bag given on the command line: the file itself, or a bag directory's
+/// `.mcap` files in roll-over order.
+pub fn run_files(path: &Path) -> Result<Vec<PathBuf>, BagError> {
+    if !path.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let files = rosbag2::bag_files(path)?;
+    if files.is_empty() {
+        return Err(BagError::EmptyDirectory {
+            path: path.display().to_string(),
+        });
+    }
+    Ok(files)
+}
+
+/// [`read`] of a bag file or a bag directory: a directory's files are read in roll-over order
+/// as one recording (commands and answers joined, the namespace chosen in the first file).
+pub fn read_run(path: &Path, namespace: Option<&str>) -> Result<BagContent, BagError> {
+    let files = run_files(path)?;
+    let mut run: Option<BagContent> = None;
+    let mut nothing = None;
+    for f in &files {
+        let ns = run.as_ref().map(|r| r.namespace.clone());
+        let part = match read(f, ns.as_deref().or(namespace)) {
+            Ok(part) => part,
+            // A file may hold only other topics (the startup's transient before any answer,
+            // or the last seconds after it).
+            Err(e @ BagError::NothingToReplay { .. }) => {
+                nothing.get_or_insert(e);
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        run = Some(match run {
+            None => part,
+            Some(mut r) => {
+                r.commands.extend(part.commands);
+                r.answers.extend(part.answers);
+                r.topics_used.extend(part.topics_used);
+                r.topics_used.sort();
+                r.topics_used.dedup();
+                r.unknown_topics.extend(part.unknown_topics);
+                r.unknown_topics.sort();
+                r.unknown_topics.dedup();
+                r.warnings.extend(part.warnings);
+                r.damage.offsets_bytes.extend(part.damage.offsets_bytes);
+                r.damage.lost_messages = match (r.damage.lost_messages, part.damage.lost_messages) {
+                    (Some(a), Some(b)) => Some(a + b),
+                    (a, b) => a.or(b),
+                };
+                r.damage.truncated |= part.damage.truncated;
+                r
+            }
+        });
+    }
+    match (run, nothing) {
+        (Some(run), _) => Ok(run),
+        (None, Some(e)) => Err(e),
+        (None, None) => Err(BagError::EmptyDirectory {
+            path: path.display().to_string(),
+        }),
+    }
+}
 
 /// Reads the commands and answers of the node in `namespace` (`None`: the one namespace whose
 /// command topics the bag has).
