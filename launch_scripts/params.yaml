@@ -45,8 +45,9 @@
     engine: dynamic
     # ~/settle on the wire: cyclone (rmw_cyclonedds_cpp clients) or enhanced (rmw_fastrtps).
     service_mapping: cyclone
-    # Record every message received and published to an MCAP bag (rosbag2 layout), one file
-    # per run named by its UTC start: <bag_directory>/dragline_<YYYYMMDDTHHMMSSZ>_<n>.mcap.
+    # Record every message received and published to a rosbag2 bag directory per run, named
+    # by its UTC start: <bag_directory>/dragline_<YYYYMMDDTHHMMSSZ>/ holding metadata.yaml and
+    # the files dragline_<YYYYMMDDTHHMMSSZ>_<n>.mcap.
     record: true
     bag_directory: ./bags/
     # Roll over to the next file (n + 1) at this size (bytes) / once a file spans this long (s);
