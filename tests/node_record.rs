@@ -608,6 +608,30 @@ fn rosbags_check(run_dir: &Path) -> Value {
     for (topic, e) in r["decoded"]["errors"].as_object().expect("errors") {
         assert!(SERVICE_TOPICS.contains(&topic.as_str()), "{topic}: {e}");
     }
+    // Type hashes (RIHS01): ours, in metadata.yaml and the channels, equal the one rosbags
+    // computes from the bag's definitions (AnyReader also checks them when it opens the bag)
+    // and, for the standard types, the one of rosbags' own ROS 2 Jazzy type store.
+    let mut standard = 0;
+    for (topic, h) in r["type_hashes"].as_object().expect("type hashes") {
+        if SERVICE_TOPICS.contains(&topic.as_str()) {
+            assert_eq!(h["metadata"], "", "{topic}: no hash for a service type");
+            continue;
+        }
+        let ours = h["metadata"].as_str().unwrap_or_default();
+        assert!(
+            ours.starts_with("RIHS01_") && ours.len() == 71,
+            "{topic}: {ours:?}"
+        );
+        assert_eq!(h["rosbags"], h["metadata"], "{topic}");
+        if !h["jazzy"].is_null() {
+            assert_eq!(
+                h["jazzy"], h["metadata"],
+                "{topic}: against ROS 2 Jazzy's type"
+            );
+            standard += 1;
+        }
+    }
+    assert!(standard >= 10, "only {standard} topics of standard types");
     r
 }
 

@@ -22,6 +22,7 @@ pub mod rosbag2;
 mod scan;
 mod status;
 mod topic;
+pub mod type_hash;
 mod warning;
 mod writer;
 mod writer_task;

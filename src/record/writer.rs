@@ -21,7 +21,9 @@ use std::sync::Arc;
 use crate::record::error::RecordError;
 use crate::record::topic::{
     TopicInfo, CDR_MESSAGE_ENCODING, OFFERED_QOS_PROFILES_KEY, ROS2MSG_SCHEMA_ENCODING,
+    TOPIC_TYPE_HASH_KEY,
 };
+use crate::record::type_hash::rihs01;
 
 /// The MCAP header profile rosbag2 writes.
 pub const ROS2_PROFILE: &str = "ros2";
@@ -302,6 +304,16 @@ impl<W: Write + Seek> BagWriter<W> {
             OFFERED_QOS_PROFILES_KEY.to_string(),
             topic.offered_qos_profiles.clone(),
         );
+        // As rosbag2 Jazzy's MCAP plugin does, for message types. A service's request or
+        // reply recorded as a topic gets none: rosbag2 records services as service events,
+        // and a reader that checks hashes (rosbags) cannot compute one for `pkg/srv/T_Request`
+        // and would refuse the whole bag. A definition that cannot be hashed (not one of
+        // ours) leaves the key out rather than stopping the recording.
+        if topic.type_name.contains("/msg/") {
+            if let Ok(hash) = rihs01(&topic.type_name, &topic.definition) {
+                metadata.insert(TOPIC_TYPE_HASH_KEY.to_string(), hash);
+            }
+        }
         let id = self
             .mcap
             .add_channel(schema_id, &topic.topic, CDR_MESSAGE_ENCODING, &metadata)

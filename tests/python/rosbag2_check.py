@@ -7,7 +7,10 @@ one JSON document:
 - `files`: per .mcap file, the message count and per-topic counts the independent `mcap`
   reader finds in the file itself (so the two can be compared);
 - `decoded`: per topic, how many messages `rosbags.highlevel.AnyReader` (types from the bag's
-  own schemas) read and deserialized, and the first error on a topic it could not decode.
+  own schemas) read and deserialized, and the first error on a topic it could not decode;
+- `type_hashes`: per topic, the RIHS01 hash in metadata.yaml, the one rosbags computes from
+  the bag's definition, and the one of rosbags' own ROS 2 Jazzy type store where it has the
+  type.
 
   rosbag2_check.py BAG_DIR
 
@@ -68,6 +71,33 @@ def file_counts(path):
     return out
 
 
+def type_hashes(path):
+    """Per topic: the hash metadata.yaml and the channel give, the one rosbags computes from
+    the bag's own definition (`Typestore.hash_rihs01`), and the one of its ROS 2 Jazzy store
+    (its own copies of the standard types) where the type is there."""
+    from ruamel.yaml import YAML
+    from rosbags.typesys import Stores, get_typestore
+
+    raw = YAML(typ="safe").load(Path(path, "metadata.yaml"))["rosbag2_bagfile_information"]
+    ours = {
+        t["topic_metadata"]["name"]: t["topic_metadata"]["type_description_hash"]
+        for t in raw["topics_with_message_count"]
+    }
+    jazzy = get_typestore(Stores.ROS2_JAZZY)
+    out = {}
+    with AnyReader([Path(path)]) as reader:
+        for conn in reader.connections:
+            entry = {"metadata": ours.get(conn.topic)}
+            try:
+                entry["rosbags"] = reader.typestore.hash_rihs01(conn.msgtype)
+            except Exception as err:  # noqa: BLE001 - reported per topic
+                entry["rosbags_error"] = f"{type(err).__name__}: {err}"
+            if conn.msgtype in jazzy.fielddefs:
+                entry["jazzy"] = jazzy.hash_rihs01(conn.msgtype)
+            out[conn.topic] = entry
+    return out
+
+
 def decoded(path):
     counts, errors = collections.Counter(), {}
     with AnyReader([Path(path)]) as reader:
@@ -83,7 +113,12 @@ def decoded(path):
 
 def main():
     path = sys.argv[1]
-    report = {"metadata": metadata(path), "files": file_counts(path), "decoded": decoded(path)}
+    report = {
+        "metadata": metadata(path),
+        "files": file_counts(path),
+        "decoded": decoded(path),
+        "type_hashes": type_hashes(path),
+    }
     json.dump(report, sys.stdout, indent=1, sort_keys=True)
 
 
