@@ -164,11 +164,7 @@ impl RunMetadata {
             self.start_ns
         );
         let _ = writeln!(y, "  message_count: {}", self.message_count);
-        y.push_str("  topics_with_message_count:");
-        if self.topics.is_empty() {
-            y.push_str(" []");
-        }
-        y.push('\n');
+        list_key(&mut y, "topics_with_message_count", self.topics.is_empty());
         for t in &self.topics {
             y.push_str("    - topic_metadata:\n");
             let _ = writeln!(y, "        name: {}", scalar(&t.name));
@@ -189,19 +185,11 @@ impl RunMetadata {
             let _ = writeln!(y, "      message_count: {}", t.message_count);
         }
         y.push_str("  compression_format: \"\"\n  compression_mode: \"\"\n");
-        y.push_str("  relative_file_paths:");
-        if self.files.is_empty() {
-            y.push_str(" []");
-        }
-        y.push('\n');
+        list_key(&mut y, "relative_file_paths", self.files.is_empty());
         for f in &self.files {
             let _ = writeln!(y, "    - {}", scalar(&f.path));
         }
-        y.push_str("  files:");
-        if self.files.is_empty() {
-            y.push_str(" []");
-        }
-        y.push('\n');
+        list_key(&mut y, "files", self.files.is_empty());
         for f in &self.files {
             let _ = writeln!(y, "    - path: {}", scalar(&f.path));
             let _ = writeln!(
@@ -315,6 +303,11 @@ fn repair(file: &Path) -> Result<PathBuf, RecordError> {
     std::fs::rename(file, &orig).map_err(moved)?;
     std::fs::rename(&tmp, file).map_err(moved)?;
     Ok(orig)
+}
+
+/// A top-level key whose value is a sequence: its items follow, or `[]` when it has none.
+fn list_key(y: &mut String, key: &str, empty: bool) {
+    let _ = writeln!(y, "  {key}:{}", if empty { " []" } else { "" });
 }
 
 /// `offered_qos_profiles` as format 9 nests it (the YAML sequence itself) or format 5 quotes
