@@ -5,7 +5,7 @@
 
 use super::Failure;
 use clap::Args;
-use dragline::record::rosbag2::{bag_files, reindex, RunMetadata, METADATA_FILE};
+use dragline::record::rosbag2::{reindex, run_files, RunMetadata, METADATA_FILE};
 use dragline::record::{BagInfo, BagReader};
 use std::path::{Path, PathBuf};
 
@@ -48,15 +48,9 @@ pub fn run(a: &BagInfoArgs) -> Result<(), Failure> {
         print!("{}", file_info(&a.bag)?);
         return Ok(());
     }
-    let files = bag_files(&a.bag).map_err(input)?;
-    if files.is_empty() {
-        return Err(Failure::input(format!(
-            "{}: no .mcap file in this directory: give a bag directory or one .mcap file",
-            a.bag.display()
-        )));
-    }
+    let files = run_files(&a.bag).map_err(input)?;
     println!("Bag directory:     {}", a.bag.display());
-    if a.reindex {
+    let infos = if a.reindex {
         let done = reindex(&a.bag).map_err(|e| Failure::other(e.to_string()))?;
         for (file, orig) in &done.repaired {
             println!(
@@ -71,21 +65,20 @@ pub fn run(a: &BagInfoArgs) -> Result<(), Failure> {
             done.metadata.files.len(),
             done.metadata.message_count
         );
-    }
-    let infos = files
-        .iter()
-        .map(|f| file_info(f))
-        .collect::<Result<Vec<_>, _>>()?;
-    let meta = RunMetadata::from_infos(&a.bag, &infos);
-    if !a.reindex {
+        done.infos
+    } else {
+        let infos = files
+            .iter()
+            .map(|f| file_info(f))
+            .collect::<Result<Vec<_>, _>>()?;
+        let held = RunMetadata::from_infos(&a.bag, &infos).message_count;
         match recorded_count(&a.bag.join(METADATA_FILE)) {
-            Some(n) if n == meta.message_count => {
+            Some(n) if n == held => {
                 println!("Metadata:          {METADATA_FILE} ({n} messages, as the files hold)")
             }
             Some(n) => println!(
-                "Metadata:          {METADATA_FILE} says {n} messages, the files hold {}: \
+                "Metadata:          {METADATA_FILE} says {n} messages, the files hold {held}: \
                  `dragline bag-info --reindex {}` writes it again",
-                meta.message_count,
                 a.bag.display()
             ),
             None => println!(
@@ -94,7 +87,8 @@ pub fn run(a: &BagInfoArgs) -> Result<(), Failure> {
                 a.bag.display()
             ),
         }
-    }
+        infos
+    };
     for info in &infos {
         println!();
         print!("{info}");

@@ -9,6 +9,7 @@ use clap::Args;
 use dragline::ranges::{
     REPLAY_CARRY_TOL, REPLAY_POSITION_TOL, REPLAY_TENSION_ABS, REPLAY_TENSION_REL,
 };
+use dragline::record::rosbag2::run_files;
 use dragline::replay::bag::{self, BagContent};
 use dragline::replay::compare::{
     DEFAULT_CARRY_ANGLE_DEG, DEFAULT_POSITION_M, DEFAULT_TENSION_ABS_N, DEFAULT_TENSION_REL,
@@ -376,7 +377,7 @@ fn publish(a: &ReplayArgs) -> Result<(), Failure> {
     };
     // `play` checks the options first (PlayOptions::check) and refuses them as input errors.
     let json = a.json;
-    let files = bag::run_files(&a.bag).map_err(|e| Failure::input(e.to_string()))?;
+    let files = run_files(&a.bag).map_err(|e| Failure::input(e.to_string()))?;
     let [file] = files.as_slice() else {
         let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
         return Err(Failure::input(format!(

@@ -57,6 +57,24 @@ impl BagDamage {
         damage
     }
 
+    /// Adds the damage of another file of the same recording (a bag directory's). The lost
+    /// count stays known only while every damaged file's is; offsets are per file, for
+    /// showing only.
+    pub fn absorb(&mut self, other: BagDamage) {
+        let known = |d: &BagDamage| match d.lost_messages {
+            None if d.offsets_bytes.is_empty() => Some(0),
+            n => n,
+        };
+        let lost = known(self).zip(known(&other)).map(|(a, b)| a + b);
+        self.offsets_bytes.extend(other.offsets_bytes);
+        self.truncated |= other.truncated;
+        self.lost_messages = if self.offsets_bytes.is_empty() {
+            None
+        } else {
+            lost
+        };
+    }
+
     /// True when nothing is damaged or missing.
     pub fn is_empty(&self) -> bool {
         self.offsets_bytes.is_empty() && !self.truncated && self.lost_messages.is_none()
@@ -100,6 +118,30 @@ impl fmt::Display for BagDamage {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_damage_of_a_directorys_files_adds_up() {
+        let hurt = |lost| BagDamage {
+            offsets_bytes: vec![100],
+            lost_messages: lost,
+            truncated: false,
+        };
+        let mut d = BagDamage::default();
+        d.absorb(BagDamage::default());
+        assert_eq!(d, BagDamage::default());
+        d.absorb(hurt(Some(4)));
+        d.absorb(BagDamage {
+            truncated: true,
+            ..BagDamage::default()
+        });
+        d.absorb(hurt(Some(3)));
+        assert_eq!(d.lost_messages, Some(7));
+        assert!(d.truncated);
+        assert_eq!(d.offsets_bytes.len(), 2);
+        // One file whose loss is unknown makes the whole unknown.
+        d.absorb(hurt(None));
+        assert_eq!(d.lost_messages, None);
+    }
 
     #[test]
     fn counts_chunks_and_losses() {

@@ -75,6 +75,12 @@ pub enum RecordError {
         /// The file that was open, if any.
         path: Option<PathBuf>,
     },
+    /// A directory named as a bag holds no `.mcap` file.
+    #[error("{path}: a directory without any .mcap file: give a bag directory (as the node records, holding metadata.yaml and its .mcap files) or one .mcap file")]
+    NoBagFiles {
+        /// The directory.
+        path: PathBuf,
+    },
     /// A bag directory could not be listed.
     #[error("cannot list bag directory {path}: {source}")]
     ListDir {

@@ -198,8 +198,19 @@ impl BagReader {
     }
 
     /// Topics, types, counts, time span, metadata: what `ros2 bag info` shows. From the
-    /// summary when there is one, otherwise by reading the whole file.
+    /// summary when there is one, with every chunk read to check it, otherwise by reading the
+    /// whole file.
     pub fn info(&self) -> Result<BagInfo, RecordError> {
+        self.info_checked(true)
+    }
+
+    /// [`BagReader::info`] from the summary alone when the file has one (no chunk is read):
+    /// for a file just finished by this process, whose summary is known good.
+    pub fn summary_info(&self) -> Result<BagInfo, RecordError> {
+        self.info_checked(false)
+    }
+
+    fn info_checked(&self, check_chunks: bool) -> Result<BagInfo, RecordError> {
         let mut info = BagInfo {
             path: self.path.clone(),
             file_size_bytes: self.file_size_bytes,
@@ -218,7 +229,9 @@ impl BagReader {
         match self.summary.as_ref().filter(|s| s.stats.is_some()) {
             Some(summary) => {
                 self.info_from_summary(summary, &mut info)?;
-                self.check_against_scan(summary, &mut info)?;
+                if check_chunks {
+                    self.check_against_scan(summary, &mut info)?;
+                }
             }
             None => {
                 self.info_from_scan(&mut info)?;

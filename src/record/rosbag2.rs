@@ -87,6 +87,21 @@ pub fn bag_files(dir: &Path) -> Result<Vec<PathBuf>, RecordError> {
     Ok(files)
 }
 
+/// The files of a bag named on the command line: the file itself, or a bag directory's
+/// `.mcap` files in roll-over order (refused when it has none).
+pub fn run_files(path: &Path) -> Result<Vec<PathBuf>, RecordError> {
+    if !path.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let files = bag_files(path)?;
+    if files.is_empty() {
+        return Err(RecordError::NoBagFiles {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(files)
+}
+
 /// `N` of a file named `..._N.mcap`.
 fn roll_index(p: &Path) -> Option<u64> {
     let stem = p.file_stem()?.to_str()?;
@@ -94,11 +109,13 @@ fn roll_index(p: &Path) -> Option<u64> {
 }
 
 impl RunMetadata {
-    /// The metadata of `files` (paths inside `dir`), read from the files.
-    pub fn from_files(dir: &Path, files: &[PathBuf]) -> Result<RunMetadata, RecordError> {
+    /// The metadata of files this process has just written (paths inside `dir`): from their
+    /// summaries alone (a read through for a file without one), so finishing a long run does
+    /// not read it all again.
+    pub fn from_written_files(dir: &Path, files: &[PathBuf]) -> Result<RunMetadata, RecordError> {
         let mut infos = Vec::with_capacity(files.len());
         for f in files {
-            infos.push(BagReader::open(f)?.info()?);
+            infos.push(BagReader::open(f)?.summary_info()?);
         }
         Ok(RunMetadata::from_infos(dir, &infos))
     }
@@ -231,6 +248,8 @@ pub struct Reindexed {
     pub metadata_path: PathBuf,
     /// The metadata written.
     pub metadata: RunMetadata,
+    /// Each file's summary as written (every chunk checked), in roll-over order.
+    pub infos: Vec<BagInfo>,
     /// Files that had no summary (a killed recording) and were rewritten with one, each with
     /// the name its original was kept under.
     pub repaired: Vec<(PathBuf, PathBuf)>,
@@ -242,27 +261,32 @@ pub struct Reindexed {
 /// `NAME.mcap.orig`), and `metadata.yaml` is written from the files. Readers that need the
 /// summary (rosbag2, `rosbags`) can then open the directory.
 pub fn reindex(dir: &Path) -> Result<Reindexed, RecordError> {
-    let files = bag_files(dir)?;
     let mut repaired = Vec::new();
-    for f in &files {
-        if !BagReader::open(f)?.is_complete() {
-            repaired.push((f.clone(), repair(f)?));
+    let mut infos = Vec::new();
+    for f in &bag_files(dir)? {
+        let reader = BagReader::open(f)?;
+        let info = reader.info()?;
+        if reader.is_complete() {
+            infos.push(info);
+        } else {
+            repaired.push((f.clone(), repair(f, &reader, &info)?));
+            infos.push(BagReader::open(f)?.info()?);
         }
     }
-    let metadata = RunMetadata::from_files(dir, &files)?;
+    let metadata = RunMetadata::from_infos(dir, &infos);
     let metadata_path = metadata.write(dir)?;
     Ok(Reindexed {
         metadata_path,
         metadata,
+        infos,
         repaired,
     })
 }
 
-/// Rewrites `file` (an MCAP file without its summary) from what can be read of it, keeping
-/// the original as `file.orig`. Returns the original's new path.
-fn repair(file: &Path) -> Result<PathBuf, RecordError> {
-    let reader = BagReader::open(file)?;
-    let info = reader.info()?;
+/// Rewrites `file` (an MCAP file without its summary, open in `reader`, described by
+/// `info`) from what can be read of it, keeping the original as `file.orig`. Returns the
+/// original's new path.
+fn repair(file: &Path, reader: &BagReader, info: &BagInfo) -> Result<PathBuf, RecordError> {
     let mut name = file.as_os_str().to_owned();
     name.push(".repaired");
     let tmp = PathBuf::from(name);
@@ -296,7 +320,7 @@ fn repair(file: &Path) -> Result<PathBuf, RecordError> {
     let mut orig = file.as_os_str().to_owned();
     orig.push(".orig");
     let orig = PathBuf::from(orig);
-    let moved = |source| RecordError::WriteMetadata {
+    let moved = |source| RecordError::CreateFile {
         path: file.to_path_buf(),
         source,
     };

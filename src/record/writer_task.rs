@@ -425,7 +425,8 @@ impl WriterTask {
         let Some((dir, _)) = self.run.clone() else {
             return;
         };
-        let written = RunMetadata::from_files(&dir, &self.side.files).and_then(|m| m.write(&dir));
+        let written =
+            RunMetadata::from_written_files(&dir, &self.side.files).and_then(|m| m.write(&dir));
         if let Err(err) = written {
             self.record_error(Arc::new(err));
         }

@@ -4,7 +4,7 @@
 //! default `/dragline` one; topics the node's interface does not know are listed as warnings.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 
@@ -148,6 +148,22 @@ pub struct BagContent {
 }
 
 impl BagContent {
+    /// `part`, the next file of the same recording, added after this one.
+    fn append(&mut self, part: BagContent) {
+        self.commands.extend(part.commands);
+        self.answers.extend(part.answers);
+        for (mine, theirs) in [
+            (&mut self.topics_used, part.topics_used),
+            (&mut self.unknown_topics, part.unknown_topics),
+        ] {
+            mine.extend(theirs);
+            mine.sort();
+            mine.dedup();
+        }
+        self.warnings.extend(part.warnings);
+        self.damage.absorb(part.damage);
+    }
+
     /// `; <topic> lists N messages, lost in the bag's damage (...)` when `topic` is in the bag
     /// but damage took (some of) its messages; empty otherwise. For an error message.
     pub fn damage_note(&self, topic: &str) -> String {
@@ -191,12 +207,6 @@ pub enum BagError {
         /// The damage.
         damage: BagDamage,
     },
-    /// A directory given as the bag holds no `.mcap` file.
-    #[error("{path}: a directory without any .mcap file: give a bag directory (as the node records, holding metadata.yaml and its .mcap files) or one .mcap file")]
-    EmptyDirectory {
-        /// The directory.
-        path: String,
-    },
     /// Neither command messages nor recorded equilibria.
     #[error("{path}: no command and no state messages in the bag{detail}: nothing to replay (the node's command topics are <ns>/hoist_length_cmd, drag_length_cmd, boom_azimuth_cmd (std_msgs/msg/Float64) and <ns>/command (dragline_msgs/msg/Command); its answers <ns>/state (dragline_msgs/msg/EquilibriumState))")]
     NothingToReplay {
@@ -212,67 +222,32 @@ pub enum BagError {
 /// other; two equilibria are seconds apart.
 const GROUP_WINDOW_NS: u64 = 500_000_000;
 
-/// The files of a bag given on the command line: the file itself, or a bag directory's
-/// `.mcap` files in roll-over order.
-pub fn run_files(path: &Path) -> Result<Vec<PathBuf>, BagError> {
-    if !path.is_dir() {
-        return Ok(vec![path.to_path_buf()]);
-    }
-    let files = rosbag2::bag_files(path)?;
-    if files.is_empty() {
-        return Err(BagError::EmptyDirectory {
-            path: path.display().to_string(),
-        });
-    }
-    Ok(files)
-}
-
 /// [`read`] of a bag file or a bag directory: a directory's files are read in roll-over order
-/// as one recording (commands and answers joined, the namespace chosen in the first file).
+/// as one recording (the namespace chosen in the first file that has the node's topics).
 pub fn read_run(path: &Path, namespace: Option<&str>) -> Result<BagContent, BagError> {
-    let files = run_files(path)?;
     let mut run: Option<BagContent> = None;
     let mut nothing = None;
-    for f in &files {
+    for f in &rosbag2::run_files(path)? {
         let ns = run.as_ref().map(|r| r.namespace.clone());
-        let part = match read(f, ns.as_deref().or(namespace)) {
-            Ok(part) => part,
+        match (read(f, ns.as_deref().or(namespace)), run.as_mut()) {
+            (Ok(part), Some(r)) => r.append(part),
+            (Ok(part), None) => run = Some(part),
             // A file may hold only other topics (the startup's transient before any answer,
             // or the last seconds after it).
-            Err(e @ BagError::NothingToReplay { .. }) => {
+            (Err(e @ BagError::NothingToReplay { .. }), _) => {
                 nothing.get_or_insert(e);
-                continue;
             }
-            Err(e) => return Err(e),
-        };
-        run = Some(match run {
-            None => part,
-            Some(mut r) => {
-                r.commands.extend(part.commands);
-                r.answers.extend(part.answers);
-                r.topics_used.extend(part.topics_used);
-                r.topics_used.sort();
-                r.topics_used.dedup();
-                r.unknown_topics.extend(part.unknown_topics);
-                r.unknown_topics.sort();
-                r.unknown_topics.dedup();
-                r.warnings.extend(part.warnings);
-                r.damage.offsets_bytes.extend(part.damage.offsets_bytes);
-                r.damage.lost_messages = match (r.damage.lost_messages, part.damage.lost_messages) {
-                    (Some(a), Some(b)) => Some(a + b),
-                    (a, b) => a.or(b),
-                };
-                r.damage.truncated |= part.damage.truncated;
-                r
-            }
-        });
+            (Err(e), _) => return Err(e),
+        }
     }
     match (run, nothing) {
         (Some(run), _) => Ok(run),
         (None, Some(e)) => Err(e),
-        (None, None) => Err(BagError::EmptyDirectory {
-            path: path.display().to_string(),
-        }),
+        // Not reached: `run_files` gives at least one file, read or with nothing to replay.
+        (None, None) => Err(RecordError::NoBagFiles {
+            path: path.to_path_buf(),
+        }
+        .into()),
     }
 }
 
