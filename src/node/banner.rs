@@ -111,7 +111,8 @@ pub fn banner(info: &BannerInfo) -> Result<String, NameError> {
     let s = info.settings;
     let mut out = format!(
         "{} up on DDS domain {}: rig '{}' ({}), settling the startup command hoist {:.4} m, \
-         drag {:.4} m, azimuth {:.4} rad; ~/settle uses the {} service mapping\n",
+         drag {:.4} m, azimuth {:.4} rad; services answer Fast DDS, Cyclone and basic clients \
+         ({} wins a tie)\n",
         r.fully_qualified_node_name(),
         info.domain_id,
         s.rig.name,

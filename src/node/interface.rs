@@ -79,6 +79,15 @@ pub const ROSOUT_QOS: Qos = Qos {
     lifespan: Some(Duration::from_secs(10)),
 };
 
+/// `/parameter_events` as rclcpp publishes it (`rmw_qos_profile_parameter_events`): reliable,
+/// volatile, keep-last 1000.
+pub const PARAMETER_EVENTS_QOS: Qos = Qos {
+    reliable: true,
+    transient_local: false,
+    depth: 1000,
+    lifespan: None,
+};
+
 /// Service request and reply topics: rmw's `rmw_qos_profile_services_default`.
 pub const SERVICE_QOS: Qos = COMMAND_QOS;
 

@@ -5,10 +5,12 @@
 //! - [`rcl`]: the ROS command line (`--ros-args`: remaps, parameters, params files, log levels);
 //! - [`interface`]: node name, namespace, every topic and service name, their QoS;
 //! - [`params`]: the declared parameters; [`settings`]: the [`settings::Settings`] they make up;
+//!   [`param_services`]: `ros2 param` (the rcl_interfaces services) and `/parameter_events`;
 //! - [`worker`]: the settle loop on its own thread, latest-wins inbox, transients;
 //! - [`publish`]: equilibrium → ROS messages (SI, REP 103, frame `world`);
 //! - [`outputs`]: the publishers and when they publish; [`rosout`]: log lines;
-//! - [`inputs`]: the command subscriptions; [`service`]: `~/settle`;
+//! - [`inputs`]: the command subscriptions; [`service`]: `~/settle`; [`rpc`]: services in
+//!   every client layout (rmw_fastrtps, rmw_cyclonedds, basic);
 //! - [`events`]: what those two report to the publishers;
 //! - [`tap`]: the one point every received and published message passes through;
 //! - [`recording`]: the MCAP recorder on the tap point, its metadata and its reports;
@@ -26,12 +28,14 @@ pub mod interface;
 pub mod msgs;
 pub mod names;
 pub mod outputs;
+pub mod param_services;
 pub mod params;
 pub mod peers;
 pub mod publish;
 pub mod rcl;
 pub mod recording;
 pub mod rosout;
+pub mod rpc;
 pub mod run;
 pub mod service;
 pub mod settings;

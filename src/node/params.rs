@@ -1,8 +1,8 @@
 //! The node's declared parameters, one descriptor each in [`PARAMETERS`] (name, type, unit,
 //! rule, and where it lives in the [`Settings`] they make up), which drives declaring,
-//! reading, setting and describing them; and the validator and set action ros2-client's
-//! parameter services call (`ros2 param list/get/set`, `set_parameters`,
-//! `set_parameters_atomically`).
+//! reading, setting and describing them. The parameter services
+//! ([`crate::node::param_services`]: `ros2 param list/get/set`, `set_parameters`,
+//! `set_parameters_atomically`) apply values through [`Settings::apply`].
 //!
 //! When a change takes effect:
 //! - `rig_file`, `preset`, `reel_speed`, `swing_speed` and `settle.*`: at once for a settle in
@@ -25,9 +25,7 @@ use std::sync::Arc;
 use ros2_client::ParameterValue;
 
 use crate::node::rcl::value::ParamValue;
-use crate::node::settings::{
-    read, RecordingSettings, ServiceMappingChoice, Settings, SharedSettings,
-};
+use crate::node::settings::{RecordingSettings, ServiceMappingChoice, Settings};
 use crate::ranges::{self, show, Range};
 use crate::rig::{load_rig_file, reference_rig, RigError, RigSpec};
 use crate::settle::maneuver::paper_start;
@@ -155,6 +153,15 @@ impl ParamDoc {
         }
     }
 
+    /// The rule a value must keep, in words (empty when only the type is checked).
+    pub fn constraints(&self) -> String {
+        match self.access {
+            Access::Double { rule, .. } => rule.to_string(),
+            Access::Count { .. } => "must be >= 0".to_owned(),
+            Access::String { .. } | Access::Bool { .. } => String::new(),
+        }
+    }
+
     /// Checks `value` (its type, then its rule) and writes it into `s`; on error `s` is
     /// unchanged. Read-only parameters are not refused here (see [`Settings::apply`]).
     pub fn set(&self, s: &mut Settings, value: &ParameterValue) -> Result<(), ParamValueError> {
@@ -228,7 +235,7 @@ macro_rules! string {
     };
 }
 
-/// Every parameter the node declares (besides ros2-client's own `use_sim_time`), in the
+/// Every parameter the node declares (besides rclcpp's `use_sim_time`), in the
 /// order they are declared, listed and applied at startup.
 pub const PARAMETERS: &[ParamDoc] = &[
     string!(
@@ -393,7 +400,8 @@ pub const PARAMETERS: &[ParamDoc] = &[
     string!(
         "service_mapping",
         true,
-        "`~/settle` wire mapping: `cyclone` (rmw_cyclonedds) or `enhanced` (rmw_fastrtps)",
+        "services answer rmw_fastrtps, rmw_cyclonedds and basic clients alike; this layout \
+         (`cyclone` or `enhanced`) wins for a request whose bytes fit several",
         get: |s| s.service_mapping.as_str().into(),
         set: |s, _, v| {
             s.service_mapping = ServiceMappingChoice::parse(v)?;
@@ -741,49 +749,6 @@ pub fn startup_settings(
         .cloned()
         .collect();
     Ok((s, unknown))
-}
-
-/// The ros2-client `NodeOptions` with every parameter declared at its startup value, the
-/// validator (checks each value's rule on a copy of the settings) and the set action (applies
-/// it to the shared settings). `use_sim_time` is declared when the command line sets it.
-pub fn declare(
-    mut options: ros2_client::NodeOptions,
-    settings: &SharedSettings,
-    overrides: &BTreeMap<String, ParamValue>,
-) -> ros2_client::NodeOptions {
-    let current = read(settings);
-    for doc in PARAMETERS {
-        if let Some(v) = current.get(doc.name) {
-            options = options.declare_parameter(doc.name, v);
-        }
-    }
-    if let Some(ParamValue::Bool(b)) = overrides.get("use_sim_time") {
-        options = options.declare_parameter("use_sim_time", ParameterValue::Boolean(*b));
-    }
-    // ros2-client runs both callbacks for the declared values too; those are known good.
-    let for_validator = Arc::clone(settings);
-    let for_action = Arc::clone(settings);
-    options
-        .parameter_validator(Box::new(move |name, value| {
-            let mut copy = read(&for_validator);
-            if copy.get(name).as_ref() == Some(value) {
-                return Ok(());
-            }
-            copy.apply(name, value, ParamPhase::Runtime)
-                .map_err(|e| e.to_string())
-        }))
-        .parameter_set_action(Box::new(move |name, value| {
-            let mut guard = match for_action.write() {
-                Ok(g) => g,
-                Err(poisoned) => poisoned.into_inner(),
-            };
-            if guard.get(name).as_ref() == Some(value) {
-                return Ok(());
-            }
-            guard
-                .apply(name, value, ParamPhase::Runtime)
-                .map_err(|e| e.to_string())
-        }))
 }
 
 #[cfg(test)]

@@ -27,13 +27,15 @@ use crate::node::banner::{self, BannerInfo};
 use crate::node::context::RosEnvironment;
 use crate::node::error::NodeError;
 use crate::node::interface::{self, SERVICE_QOS};
-use crate::node::msgs::{settle_service_type_name, Log, SettleRequest, SettleResponse};
+use crate::node::msgs::{settle_service_type_name, Log};
 use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::outputs::Outputs;
+use crate::node::param_services::{self, ParamServices};
 use crate::node::params;
 use crate::node::peers;
 use crate::node::rcl::argv::{LogSeverity, RosArgs};
 use crate::node::recording::{NodeIdentity, NodeRecording};
+use crate::node::rpc::RpcServer;
 use crate::node::service::SettleService;
 use crate::node::settings::Settings;
 use crate::node::tap::TapPoint;
@@ -70,11 +72,15 @@ fn init_tracing(ros: &RosArgs, logger: &str) {
         .ok()
         .filter(|v| !v.is_empty())
         // RustDDS warns about every datagram over 1500 bytes, ros2-client about an unset
-        // ROS_DISTRO (there is no ROS installation here): neither is news.
+        // ROS_DISTRO (there is no ROS installation here) and about every rmw_cyclonedds
+        // request (no inline identity; `node::rpc` reads its header), cdr-encoding about
+        // each string it cannot read (`node::rpc` tries every request layout): none of it is
+        // news.
         .unwrap_or_else(|| {
             format!(
                 "{level},rustdds=warn,rustdds::network::udp_sender=error,ros2_client=warn,\
-                 ros2_client::distributions=error"
+                 ros2_client::distributions=error,ros2_client::service::wrappers=error,\
+                 cdr_encoding=warn"
             )
         });
     let _ = tracing_subscriber::fmt()
@@ -185,11 +191,10 @@ pub async fn run(
         tracing::warn!("{w}");
     }
     let context = env.create_context()?;
-    let options = params::declare(
-        ros2_client::NodeOptions::new().enable_rosout(false),
-        &settings,
-        &overrides,
-    );
+    // The parameter services are the node's own (every client layout: `param_services`).
+    let options = ros2_client::NodeOptions::new()
+        .enable_rosout(false)
+        .start_parameter_services(false);
     let mut node = context
         .new_node(resolver.ros2_client_node_name()?, options)
         .map_err(|e| NodeError::create(&fqn, e))?;
@@ -237,16 +242,15 @@ pub async fn run(
     )?;
 
     let service_name = resolver.resolve_service(interface::SETTLE_SERVICE)?;
-    let mapping = settings::read(&settings).service_mapping;
-    let server = node
-        .create_server::<SettleRequest, SettleResponse>(
-            mapping.mapping(),
-            &to_ros2_client_name(&service_name)?,
-            &settle_service_type_name(),
-            SERVICE_QOS.ros2_client(),
-            SERVICE_QOS.ros2_client(),
-        )
-        .map_err(|e| NodeError::create(&service_name, e))?;
+    let prefer = settings::read(&settings).service_mapping.layout();
+    let server = RpcServer::create(
+        &mut node,
+        &to_ros2_client_name(&service_name)?,
+        &settle_service_type_name(),
+        SERVICE_QOS.ros2_client(),
+        prefer,
+    )
+    .map_err(|e| NodeError::create(&service_name, e))?;
     let stop = Arc::new(AtomicBool::new(false));
     let service = SettleService::new(
         server,
@@ -258,6 +262,13 @@ pub async fn run(
         Arc::clone(&stop),
     );
     tasks.push(tokio::spawn(service.serve()));
+    let use_sim_time = matches!(
+        overrides.get(param_services::USE_SIM_TIME),
+        Some(crate::node::rcl::value::ParamValue::Bool(true))
+    );
+    let param_services =
+        ParamServices::create(&mut node, &fqn, Arc::clone(&settings), use_sim_time, prefer)?;
+    tasks.push(tokio::spawn(param_services.serve()));
     let own = context.participant_entities_info().gid();
     tasks.extend(peers::watch_duplicates(
         &node,

@@ -20,6 +20,7 @@ use crate::node::events::InputEvent;
 use crate::node::interface::SERVICE_QOS;
 use crate::node::msgs::{MessageStamp, SettleRequest, SettleResponse, Time};
 use crate::node::publish;
+use crate::node::rpc::RpcServer;
 use crate::node::settings::{read, SharedSettings};
 use crate::node::tap::{Direction, TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
@@ -34,7 +35,7 @@ const STEPS_PER_CHECK: u32 = 256;
 
 /// The server and what answering needs.
 pub struct SettleService {
-    server: Arc<ros2_client::Server<SettleRequest, SettleResponse>>,
+    server: Arc<RpcServer<SettleRequest, SettleResponse>>,
     worker: WorkerHandle,
     settings: SharedSettings,
     tap: TapPoint,
@@ -48,7 +49,7 @@ pub struct SettleService {
 impl SettleService {
     /// Wraps a created server; `name` is the service's fully qualified name.
     pub fn new(
-        server: ros2_client::Server<SettleRequest, SettleResponse>,
+        server: RpcServer<SettleRequest, SettleResponse>,
         name: &str,
         worker: WorkerHandle,
         settings: SharedSettings,
@@ -82,19 +83,20 @@ impl SettleService {
     pub async fn serve(self) {
         let this = Arc::new(self);
         let server = Arc::clone(&this.server);
-        let mut requests = server.receive_request_stream();
+        let requests = server.requests();
+        futures::pin_mut!(requests);
         while let Some(r) = requests.next().await {
             match r {
-                Ok((id, req)) => {
+                Ok((call, req)) => {
                     this.tap.message(&this.request_topic, &req, None);
                     let me = Arc::clone(&this);
                     tokio::spawn(async move {
                         let resp = me.answer(&req).await;
                         me.tap.message(&me.response_topic, &resp, resp.stamp_ns());
-                        if let Err(e) = me.server.async_send_response(id, resp).await {
+                        if let Err(e) = me.server.reply(&call, &resp).await {
                             me.log(
                                 crate::node::msgs::Log::WARN,
-                                format!("~/settle: cannot send the response: {e}"),
+                                format!("~/settle: {e} ({} layout)", call.layout.as_str()),
                             )
                             .await;
                         }

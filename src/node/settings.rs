@@ -27,7 +27,15 @@ impl ServiceMappingChoice {
         }
     }
 
-    /// The ros2-client mapping.
+    /// The layout a server prefers for a request that fits several ([`crate::node::rpc`]).
+    pub fn layout(self) -> crate::node::rpc::Layout {
+        match self {
+            ServiceMappingChoice::Cyclone => crate::node::rpc::Layout::Cyclone,
+            ServiceMappingChoice::Enhanced => crate::node::rpc::Layout::Enhanced,
+        }
+    }
+
+    /// The ros2-client mapping (for clients: `dragline call-settle`).
     pub fn mapping(self) -> ros2_client::ServiceMapping {
         match self {
             ServiceMappingChoice::Cyclone => ros2_client::ServiceMapping::Cyclone,
