@@ -1,6 +1,6 @@
-//! A Python script as a DDS peer (Eclipse Cyclone DDS through its Python binding, scripts in
-//! `tests/python/`): started with `ROS_DOMAIN_ID`, its stdout lines (JSON) collected, killed
-//! on drop.
+//! A DDS peer process: a Python script (Eclipse Cyclone DDS through its Python binding, scripts
+//! in `tests/python/`) or the Fast DDS C++ peer (`tests/fastdds/`), started with
+//! `ROS_DOMAIN_ID`, its stdout lines (JSON) collected, killed on drop.
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
@@ -11,7 +11,7 @@ use serde_json::Value;
 
 use super::paper::{ft, PAPER_DRAG_FT, PAPER_HOIST_FT};
 
-/// A running Python script; its stdout lines arrive on a channel. Killed on drop.
+/// A running peer process; its stdout lines arrive on a channel. Killed on drop.
 pub struct PyPeer {
     pub child: Child,
     lines: Receiver<String>,
@@ -19,18 +19,24 @@ pub struct PyPeer {
 }
 
 impl PyPeer {
+    /// `python3 tests/python/SCRIPT ARGS...` on `domain`.
     pub fn start(script: &str, domain: u16, args: &[&str]) -> PyPeer {
         let path = format!("{}/tests/python/{script}", env!("CARGO_MANIFEST_DIR"));
-        let mut child = Command::new("python3")
-            .arg("-u")
-            .arg(&path)
-            .args(args)
+        let mut command = Command::new("python3");
+        command.arg("-u").arg(&path).args(args);
+        PyPeer::spawn(command, domain)
+    }
+
+    /// `command` on `domain`, its stdout collected.
+    pub fn spawn(mut command: Command, domain: u16) -> PyPeer {
+        let what = format!("{:?}", command.get_program());
+        let mut child = command
             .env("ROS_DOMAIN_ID", domain.to_string())
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
-            .expect("start python3");
+            .unwrap_or_else(|e| panic!("start {what}: {e}"));
         let stdout = child.stdout.take().expect("piped stdout");
         let (tx, rx) = mpsc::channel();
         std::thread::spawn(move || {

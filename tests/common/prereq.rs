@@ -132,3 +132,27 @@ pub fn foxglove_js(test: &str) -> bool {
         "Install them with npm ci --prefix tests/js (.ci/run does; Node.js 20 or later)",
     )
 }
+
+/// The Fast DDS C++ peer that tests/fastdds/build.sh builds (`target/fastdds/fastdds_peer`).
+pub fn fastdds_peer_path() -> std::path::PathBuf {
+    // CARGO_BIN_EXE_dragline is target/release/dragline: the peer sits beside release/.
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_dragline"));
+    let target = bin
+        .parent()
+        .and_then(std::path::Path::parent)
+        .unwrap_or(std::path::Path::new("target"));
+    target.join("fastdds/fastdds_peer")
+}
+
+/// `true` when the Fast DDS peer is built; otherwise [`cannot_run`].
+pub fn fastdds_peer(test: &str) -> bool {
+    let path = fastdds_peer_path();
+    if path.is_file() {
+        return true;
+    }
+    cannot_run(
+        &format!("{test}: the Fast DDS peer {} is missing", path.display()),
+        "Build it with bash tests/fastdds/build.sh (needs fastddsgen, libfastrtps-dev, \
+         libfastcdr-dev and g++; .ci/run installs them and builds it)",
+    )
+}

@@ -13,6 +13,17 @@ Modes (one JSON object per line on stdout; "READY" once the entities exist):
   late_sub TOPIC TIMEOUT               reliable transient-local keep-last 1 reader, created after
                                        the writer published; print what it gets
   settle SERVICE TIMEOUT H D A         call dragline_msgs/srv/Settle once, print the reply
+  list_parameters NODE TIMEOUT         call NODE/list_parameters (prefixes empty, depth 0)
+  get_parameters NODE TIMEOUT NAME     call NODE/get_parameters for NAME
+  set_parameters NODE TIMEOUT NAME TYPE VALUE [NAME TYPE VALUE ...]
+                                       one NODE/set_parameters request per triple, in order, on
+                                       one client (sequence numbers 1, 2, ...); TYPE is double,
+                                       integer, bool or string
+  parameter_events NODE TIMEOUT NAME   read rt/parameter_events as rclcpp does (reliable, volatile,
+                                       keep-last 1000); READY once matched; print each event
+                                       of NODE; exit 0 at the first that changes NAME
+  (NODE is the node's fully qualified name, e.g. /dragline/dragline_equilibrium; replies that
+  do not carry our client id and sequence number are printed as {"ignored_reply": ...}.)
 Exit 0 on success, 2 on timeout.
 
 Run only inside .ci/netns-run.
@@ -143,6 +154,109 @@ class Settle_Response_(IdlStruct, typename="dragline_msgs::srv::dds_::Settle_Res
     state: EquilibriumState_
 
 
+@dataclass
+class ParameterValue_(IdlStruct, typename="rcl_interfaces::msg::dds_::ParameterValue_"):
+    type: t.uint8
+    bool_value: bool
+    integer_value: t.int64
+    double_value: t.float64
+    string_value: str
+    byte_array_value: t.sequence[t.uint8]
+    bool_array_value: t.sequence[bool]
+    integer_array_value: t.sequence[t.int64]
+    double_array_value: t.sequence[t.float64]
+    string_array_value: t.sequence[str]
+
+
+@dataclass
+class Parameter_(IdlStruct, typename="rcl_interfaces::msg::dds_::Parameter_"):
+    name: str
+    value: ParameterValue_
+
+
+@dataclass
+class SetParametersResult_(IdlStruct, typename="rcl_interfaces::msg::dds_::SetParametersResult_"):
+    successful: bool
+    reason: str
+
+
+@dataclass
+class ListParametersResult_(IdlStruct, typename="rcl_interfaces::msg::dds_::ListParametersResult_"):
+    names: t.sequence[str]
+    prefixes: t.sequence[str]
+
+
+# The parameter services, with rmw_cyclonedds's request header as above.
+@dataclass
+class ListParameters_Request_(IdlStruct, typename="rcl_interfaces::srv::dds_::ListParameters_Request_"):
+    rmw_client_id: t.uint64
+    rmw_sequence_number: t.int64
+    prefixes: t.sequence[str]
+    depth: t.uint64
+
+
+@dataclass
+class ListParameters_Response_(IdlStruct, typename="rcl_interfaces::srv::dds_::ListParameters_Response_"):
+    rmw_client_id: t.uint64
+    rmw_sequence_number: t.int64
+    result: ListParametersResult_
+
+
+@dataclass
+class GetParameters_Request_(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
+    rmw_client_id: t.uint64
+    rmw_sequence_number: t.int64
+    names: t.sequence[str]
+
+
+@dataclass
+class GetParameters_Response_(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
+    rmw_client_id: t.uint64
+    rmw_sequence_number: t.int64
+    values: t.sequence[ParameterValue_]
+
+
+@dataclass
+class SetParameters_Request_(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Request_"):
+    rmw_client_id: t.uint64
+    rmw_sequence_number: t.int64
+    parameters: t.sequence[Parameter_]
+
+
+@dataclass
+class SetParameters_Response_(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Response_"):
+    rmw_client_id: t.uint64
+    rmw_sequence_number: t.int64
+    results: t.sequence[SetParametersResult_]
+
+
+@dataclass
+class ParameterEvent_(IdlStruct, typename="rcl_interfaces::msg::dds_::ParameterEvent_"):
+    stamp: Time_
+    node: str
+    new_parameters: t.sequence[Parameter_]
+    changed_parameters: t.sequence[Parameter_]
+    deleted_parameters: t.sequence[Parameter_]
+
+
+# rcl_interfaces/msg/ParameterType.
+PARAMETER_TYPES = {"bool": 1, "integer": 2, "double": 3, "string": 4}
+
+
+def parameter_value(kind, text):
+    """A ParameterValue_ of type `kind` holding `text` parsed as that type."""
+    v = ParameterValue_(PARAMETER_TYPES[kind], False, 0, 0.0, "", [], [], [], [], [])
+    if kind == "bool":
+        v.bool_value = text.lower() == "true"
+    elif kind == "integer":
+        v.integer_value = int(text)
+    elif kind == "double":
+        v.double_value = float(text)
+    else:
+        v.string_value = text
+    return v
+
+
 def emit(obj):
     print(json.dumps(obj), flush=True)
 
@@ -266,6 +380,112 @@ def mode_settle(dp, service, timeout, h, d, a):
     return 2
 
 
+class ServiceClient:
+    """A client of SERVICE in rmw_cyclonedds's layout: request writer and reply reader, the
+    writer's instance handle as client id, sequence numbers 1, 2, ... per call."""
+
+    def __init__(self, dp, service, request_type, response_type):
+        self.service = service
+        self.writer = DataWriter(dp, Topic(dp, f"rq{service}Request", request_type), qos=qos())
+        self.reader = DataReader(dp, Topic(dp, f"rr{service}Reply", response_type), qos=qos())
+        self.client_id = self.writer.instance_handle & 0xFFFFFFFFFFFFFFFF
+        self.seq = 0
+        self.available = False
+
+    def call(self, make_request, timeout):
+        """Sends make_request(client_id, seq) once the service is available; the reply, or None
+        (with an {"error": ...} line) on a timeout."""
+        if not self.available:
+            if not wait(lambda: self.writer.get_publication_matched_status().current_count > 0
+                        and self.reader.get_subscription_matched_status().current_count > 0, timeout):
+                emit({"error": f"{self.service}: service not available"})
+                return None
+            # As in mode_settle: give the server time to take in our reply reader.
+            time.sleep(0.5)
+            self.available = True
+        self.seq += 1
+        self.writer.write(make_request(self.client_id, self.seq))
+        emit({"sent": {"service": self.service, "client_id": self.client_id, "seq": self.seq}})
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            for r in self.reader.take(N=10):
+                if r.rmw_client_id == self.client_id and r.rmw_sequence_number == self.seq:
+                    return r
+                emit({"ignored_reply": {"service": self.service, "client_id": r.rmw_client_id,
+                                        "seq": r.rmw_sequence_number}})
+            time.sleep(0.01)
+        emit({"error": f"{self.service}: no reply to seq {self.seq} within {timeout} s"})
+        return None
+
+
+def mode_list_parameters(dp, node, timeout):
+    c = ServiceClient(dp, f"{node}/list_parameters", ListParameters_Request_, ListParameters_Response_)
+    emit("READY")
+    r = c.call(lambda cid, seq: ListParameters_Request_(cid, seq, [], 0), timeout)
+    if r is None:
+        return 2
+    emit({"list_parameters": {"names": list(r.result.names), "prefixes": list(r.result.prefixes)}})
+    return 0
+
+
+def mode_get_parameters(dp, node, timeout, name):
+    c = ServiceClient(dp, f"{node}/get_parameters", GetParameters_Request_, GetParameters_Response_)
+    emit("READY")
+    r = c.call(lambda cid, seq: GetParameters_Request_(cid, seq, [name]), timeout)
+    if r is None:
+        return 2
+    values = [{"type": v.type, "bool_value": v.bool_value, "integer_value": v.integer_value,
+               "double_value": v.double_value, "string_value": v.string_value} for v in r.values]
+    emit({"get_parameters": {"name": name, "values": values}})
+    return 0
+
+
+def mode_set_parameters(dp, node, timeout, triples):
+    c = ServiceClient(dp, f"{node}/set_parameters", SetParameters_Request_, SetParameters_Response_)
+    emit("READY")
+    for name, kind, text in triples:
+        p = Parameter_(name, parameter_value(kind, text))
+        r = c.call(lambda cid, seq: SetParameters_Request_(cid, seq, [p]), timeout)
+        if r is None:
+            return 2
+        emit({"set_parameters": {"name": name, "type": kind, "value": text, "seq": c.seq,
+                                 "results": [{"successful": x.successful, "reason": x.reason}
+                                             for x in r.results]}})
+    return 0
+
+
+def parameter_json(p):
+    v = p.value
+    return {"name": p.name, "type": v.type, "bool_value": v.bool_value,
+            "integer_value": v.integer_value, "double_value": v.double_value,
+            "string_value": v.string_value}
+
+
+def mode_parameter_events(dp, node, timeout, name):
+    reader = DataReader(dp, Topic(dp, "rt/parameter_events", ParameterEvent_), qos=qos(depth=1000))
+    if not wait(lambda: reader.get_subscription_matched_status().current_count > 0, timeout):
+        emit({"error": "rt/parameter_events: no writer matched"})
+        return 2
+    time.sleep(0.5)  # as in mode_settle: the writer's side may not know of us yet
+    emit("READY")
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        for e in reader.take(N=100):
+            if e.node != node:
+                continue
+            changed = [parameter_json(p) for p in e.changed_parameters]
+            emit({"parameter_event": {"node": e.node,
+                                      "new": [parameter_json(p) for p in e.new_parameters],
+                                      "changed": changed,
+                                      "deleted": [p.name for p in e.deleted_parameters],
+                                      "stamp": {"sec": e.stamp.sec, "nanosec": e.stamp.nanosec}}})
+            if any(p["name"] == name for p in changed):
+                return 0
+        time.sleep(0.01)
+    emit({"error": f"no event of {node} changing {name} within {timeout} s"})
+    return 2
+
+
 def main(argv):
     mode = argv[1]
     # rmw_cyclonedds maps ROS_DOMAIN_ID onto the DDS domain id; do the same.
@@ -278,6 +498,15 @@ def main(argv):
         return mode_late_sub(dp, argv[2], float(argv[3]))
     if mode == "settle":
         return mode_settle(dp, argv[2], float(argv[3]), float(argv[4]), float(argv[5]), float(argv[6]))
+    if mode == "list_parameters":
+        return mode_list_parameters(dp, argv[2], float(argv[3]))
+    if mode == "get_parameters":
+        return mode_get_parameters(dp, argv[2], float(argv[3]), argv[4])
+    if mode == "parameter_events":
+        return mode_parameter_events(dp, argv[2], float(argv[3]), argv[4])
+    if mode == "set_parameters" and len(argv) > 4 and (len(argv) - 4) % 3 == 0:
+        return mode_set_parameters(dp, argv[2], float(argv[3]),
+                                   [tuple(argv[i:i + 3]) for i in range(4, len(argv), 3)])
     print(f"unknown mode {mode}", file=sys.stderr)
     return 64
 
