@@ -9,7 +9,9 @@
 //! order, nothing missing in between); what the bag holds before that run was logged before the
 //! peer's first sample arrived (it had not joined yet, or it got only the latest latched one),
 //! and what it holds after was logged less than 0.3 s before the peer stopped taking. Commands
-//! and the service call: the bag holds exactly what the peer sent.
+//! and the service call: the bag holds exactly what the peer sent, the call as the two service
+//! events Jazzy's introspection records (request received, response sent) on
+//! `~/settle/_service_event`.
 //!
 //! Also: SIGKILL mid-run (the bag reads up to the last second), roll-over by duration, an
 //! unwritable bag directory (the node keeps publishing and says so once on `/rosout`), and
@@ -73,8 +75,7 @@ fn outputs() -> Vec<(String, &'static str)> {
 
 const HOIST_CMD: &str = "/dragline/hoist_length_cmd";
 const DRAG_CMD: &str = "/dragline/drag_length_cmd";
-const SETTLE_REQUEST: &str = "/dragline/dragline_equilibrium/settleRequest";
-const SETTLE_REPLY: &str = "/dragline/dragline_equilibrium/settleReply";
+const SETTLE_EVENTS: &str = "/dragline/dragline_equilibrium/settle/_service_event";
 
 fn unix_ns() -> u64 {
     SystemTime::now()
@@ -345,11 +346,10 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     assert!(info.contains("messages, as the files hold"), "{info}");
     let rosbags = rosbags_check(&run_dir);
     if !rosbags.is_null() {
-        // The ~/settle call's request and reply are in the files, and only they fail.
-        for t in SERVICE_TOPICS {
-            assert_eq!(rosbags["metadata"]["topics"][t]["count"], 1, "{t}");
-            assert!(rosbags["decoded"]["errors"][t].is_string(), "{t}");
-        }
+        // The ~/settle call: its two service events, decoded as the Python reader did.
+        let t = SETTLE_EVENTS;
+        assert_eq!(rosbags["metadata"]["topics"][t]["count"], 2, "{rosbags}");
+        assert_eq!(rosbags["decoded"]["counts"][t], 2, "{rosbags}");
     }
     let bag = read_bag(&files, false);
     let file = &bag["files"][0];
@@ -366,15 +366,21 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     let mut expected: BTreeMap<String, &str> = outputs().into_iter().collect();
     expected.insert(HOIST_CMD.into(), "std_msgs/msg/Float64");
     expected.insert(DRAG_CMD.into(), "std_msgs/msg/Float64");
-    expected.insert(SETTLE_REQUEST.into(), "dragline_msgs/srv/Settle_Request");
-    expected.insert(SETTLE_REPLY.into(), "dragline_msgs/srv/Settle_Response");
+    expected.insert(SETTLE_EVENTS.into(), "dragline_msgs/srv/Settle_Event");
     let channels: BTreeMap<String, &str> = file["channels"]
         .as_array()
         .expect("channels")
         .iter()
         .map(|c| {
             assert_eq!(c["message_encoding"], "cdr");
-            assert_eq!(c["schema_encoding"], "ros2msg");
+            // As rosbag2 would for a type it has as IDL: the service event, whose `srv` halves
+            // only IDL names in a way every reader resolves.
+            let encoding = if c["topic"] == SETTLE_EVENTS {
+                "ros2idl"
+            } else {
+                "ros2msg"
+            };
+            assert_eq!(c["schema_encoding"], encoding, "{c}");
             assert_eq!(c["has_qos"], true);
             (
                 c["topic"].as_str().unwrap_or_default().to_owned(),
@@ -427,8 +433,8 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
                 Some(stamp_ns(&v["transforms"][0]["header"]["stamp"]))
             } else if topic.ends_with("/markers") {
                 Some(stamp_ns(&v["markers"][0]["header"]["stamp"]))
-            } else if topic == SETTLE_REPLY {
-                Some(stamp_ns(&v["state"]["header"]["stamp"]))
+            } else if topic == SETTLE_EVENTS {
+                Some(stamp_ns(&v["info"]["stamp"]))
             } else {
                 None
             };
@@ -445,14 +451,13 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
 
     // Commands and the service call: exactly what the peer sent.
     let tx = peer_lines(&peer, "tx");
-    for topic in [HOIST_CMD, DRAG_CMD, SETTLE_REQUEST] {
+    for topic in [HOIST_CMD, DRAG_CMD] {
         let sent: Vec<&Value> = tx[topic].iter().map(|(_, v)| v).collect();
         let recorded: Vec<&Value> = topics[topic].iter().map(|m| &m["value"]).collect();
         assert_eq!(recorded, sent, "{topic}");
     }
     assert_eq!(tx[DRAG_CMD].len(), PAPER_DRAG_FT.len());
-    assert_eq!(topics[SETTLE_REPLY].len(), 1);
-    assert_eq!(topics[SETTLE_REPLY][0]["value"], peer.values("reply")[0]);
+    assert_settle_events(&topics[SETTLE_EVENTS], &peer);
 
     // Every output: what the peer received is an unbroken run of the bag.
     let rx = peer_lines(&peer, "rx");
@@ -540,16 +545,37 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     }
 }
 
-/// The service topics, which `rosbags` cannot decode until services are recorded as Jazzy
-/// service events (`_service_event`; issue 10): the check names them so that any other topic
-/// failing is caught.
-const SERVICE_TOPICS: [&str; 2] = [SETTLE_REQUEST, SETTLE_REPLY];
+/// The `~/settle` call as its two service events: REQUEST_RECEIVED (1) with the request the
+/// peer sent, then RESPONSE_SENT (2) with the reply it got, both naming the call as
+/// rmw_cyclonedds' header did (client id, sequence number 1) and stamped in order.
+fn assert_settle_events(events: &[Value], peer: &PyPeer) {
+    let call = &peer.values("settle_call")[0];
+    assert_eq!(events.len(), 2, "{events:?}");
+    let (req, resp) = (&events[0]["value"], &events[1]["value"]);
+    assert_eq!(req["info"]["event_type"], 1);
+    assert_eq!(resp["info"]["event_type"], 2);
+    let id = call["client_id"].as_u64().unwrap_or_default();
+    let mut gid: Vec<Value> = id.to_le_bytes().iter().map(|b| Value::from(*b)).collect();
+    gid.resize(16, Value::from(0));
+    for e in [req, resp] {
+        assert_eq!(e["info"]["client_gid"], Value::from(gid.clone()), "{e}");
+        assert_eq!(e["info"]["sequence_number"], call["seq"]);
+    }
+    assert_eq!(req["request"], Value::from(vec![call["request"].clone()]));
+    assert_eq!(req["response"], serde_json::json!([]));
+    assert_eq!(resp["request"], serde_json::json!([]));
+    assert_eq!(
+        resp["response"],
+        Value::from(vec![peer.values("reply")[0].clone()])
+    );
+    assert!(stamp_ns(&req["info"]["stamp"]) <= stamp_ns(&resp["info"]["stamp"]));
+}
 
 /// tests/python/rosbag2_check.py on a run directory: the `rosbags` library opens it as a
 /// rosbag2 bag (its `Reader` parses metadata.yaml, `AnyReader` decodes from the bag's own
 /// schemas). Checks that metadata.yaml says what the files hold (per topic, per file and in
-/// all, counted by the independent `mcap` reader) and that every message of every topic but
-/// the service topics decodes. Returns the report.
+/// all, counted by the independent `mcap` reader) and that every message of every topic,
+/// service events included, decodes. Returns the report.
 fn rosbags_check(run_dir: &Path) -> Value {
     let script = format!(
         "{}/tests/python/rosbag2_check.py",
@@ -594,9 +620,6 @@ fn rosbags_check(run_dir: &Path) -> Value {
         );
         assert_eq!(t["qos_profiles"], 1, "{topic}");
         assert_eq!(t["serialization_format"], "cdr", "{topic}");
-        if SERVICE_TOPICS.contains(&topic.as_str()) {
-            continue;
-        }
         assert_eq!(
             r["decoded"]["counts"][topic.as_str()].as_u64().unwrap_or(0),
             counted,
@@ -605,18 +628,13 @@ fn rosbags_check(run_dir: &Path) -> Value {
             r["decoded"]["errors"][topic.as_str()]
         );
     }
-    for (topic, e) in r["decoded"]["errors"].as_object().expect("errors") {
-        assert!(SERVICE_TOPICS.contains(&topic.as_str()), "{topic}: {e}");
-    }
+    let errors = r["decoded"]["errors"].as_object().expect("errors");
+    assert!(errors.is_empty(), "rosbags failed on {errors:?}");
     // Type hashes (RIHS01): ours, in metadata.yaml and the channels, equal the one rosbags
     // computes from the bag's definitions (AnyReader also checks them when it opens the bag)
     // and, for the standard types, the one of rosbags' own ROS 2 Jazzy type store.
     let mut standard = 0;
     for (topic, h) in r["type_hashes"].as_object().expect("type hashes") {
-        if SERVICE_TOPICS.contains(&topic.as_str()) {
-            assert_eq!(h["metadata"], "", "{topic}: no hash for a service type");
-            continue;
-        }
         let ours = h["metadata"].as_str().unwrap_or_default();
         assert!(
             ours.starts_with("RIHS01_") && ours.len() == 71,

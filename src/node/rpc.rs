@@ -115,9 +115,18 @@ impl Call {
         }
     }
 
-    /// The client's 16-byte id, as rmw reports it in a request header.
+    /// The client's 16-byte id, as the server's rmw reports it in a request header:
+    /// rmw_cyclonedds the header's 8-byte client id then zeros, otherwise the GUID that names
+    /// the client.
     pub fn client_gid(&self) -> [u8; 16] {
-        self.id.writer_gid.to_bytes16()
+        match &self.header {
+            ReplyHeader::Cyclone(h) => {
+                let mut gid = [0u8; 16];
+                gid[..8].copy_from_slice(&h[..8]);
+                gid
+            }
+            _ => self.id.writer_gid.to_bytes16(),
+        }
     }
 }
 

@@ -18,11 +18,11 @@ use tokio::sync::{mpsc, Semaphore};
 
 use crate::node::events::InputEvent;
 use crate::node::interface::SERVICE_QOS;
-use crate::node::msgs::{MessageStamp, SettleRequest, SettleResponse, Time};
+use crate::node::msgs::{ServiceEventInfo, SettleEvent, SettleRequest, SettleResponse, Time};
 use crate::node::publish;
-use crate::node::rpc::RpcServer;
+use crate::node::rpc::{Call, RpcServer};
 use crate::node::settings::{read, SharedSettings};
-use crate::node::tap::{Direction, TapPoint, TapTopic};
+use crate::node::tap::{TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
 use crate::settle::SettleEngine;
 use crate::settle::{Command, CommandError};
@@ -39,8 +39,7 @@ pub struct SettleService {
     worker: WorkerHandle,
     settings: SharedSettings,
     tap: TapPoint,
-    request_topic: TapTopic,
-    response_topic: TapTopic,
+    event_topic: TapTopic,
     events: mpsc::Sender<InputEvent>,
     stop: Arc<AtomicBool>,
     permits: Arc<Semaphore>,
@@ -62,17 +61,8 @@ impl SettleService {
             worker,
             settings,
             tap,
-            // Recorded under the DDS topic names' stems (`rq<name>Request`, `rr<name>Reply`).
-            request_topic: TapTopic::new::<SettleRequest>(
-                &format!("{name}Request"),
-                SERVICE_QOS,
-                Direction::Received,
-            ),
-            response_topic: TapTopic::new::<SettleResponse>(
-                &format!("{name}Reply"),
-                SERVICE_QOS,
-                Direction::Published,
-            ),
+            // Recorded as Jazzy's service introspection publishes (and rosbag2 records) it.
+            event_topic: TapTopic::service_event::<SettleEvent>(name, SERVICE_QOS),
             events,
             stop,
             permits: Arc::new(Semaphore::new(MAX_CONCURRENT)),
@@ -88,11 +78,11 @@ impl SettleService {
         while let Some(r) = requests.next().await {
             match r {
                 Ok((call, req)) => {
-                    this.tap.message(&this.request_topic, &req, None);
+                    this.record(&call, ServiceEventInfo::REQUEST_RECEIVED, Some(&req), None);
                     let me = Arc::clone(&this);
                     tokio::spawn(async move {
                         let resp = me.answer(&req).await;
-                        me.tap.message(&me.response_topic, &resp, resp.stamp_ns());
+                        me.record(&call, ServiceEventInfo::RESPONSE_SENT, None, Some(&resp));
                         if let Err(e) = me.server.reply(&call, &resp).await {
                             me.log(
                                 crate::node::msgs::Log::WARN,
@@ -105,6 +95,32 @@ impl SettleService {
                 Err(e) => tracing::warn!("~/settle: bad request: {e}"),
             }
         }
+    }
+
+    /// Records one service event (REQUEST_RECEIVED with the request, RESPONSE_SENT with the
+    /// response), stamped now, as rcl's service introspection in `contents` mode.
+    fn record(
+        &self,
+        call: &Call,
+        event_type: u8,
+        request: Option<&SettleRequest>,
+        response: Option<&SettleResponse>,
+    ) {
+        if !self.tap.is_active() {
+            return;
+        }
+        let event = SettleEvent {
+            info: ServiceEventInfo {
+                event_type,
+                stamp: Time::now(),
+                client_gid: call.client_gid(),
+                sequence_number: call.sequence_number(),
+            },
+            request: request.into_iter().cloned().collect(),
+            response: response.into_iter().cloned().collect(),
+        };
+        let sent_ns = u64::try_from(event.info.stamp.to_nanos()).ok();
+        self.tap.message(&self.event_topic, &event, sent_ns);
     }
 
     async fn log(&self, level: u8, msg: String) {

@@ -14,7 +14,10 @@ use serde::Serialize;
 use crate::node::error::NodeError;
 use crate::node::interface::Qos;
 use crate::node::msgs::{to_cdr, MessageStamp, RosType};
-use crate::record::{offered_qos_profiles_yaml, QosYamlStyle, RecorderHandle, TopicInfo};
+use crate::record::type_hash::rihs01;
+use crate::record::{
+    offered_qos_profiles_yaml, QosYamlStyle, RecorderHandle, TopicInfo, ROS2IDL_SCHEMA_ENCODING,
+};
 
 /// Which way a message went.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,15 +42,37 @@ impl TapTopic {
     /// The description of fully qualified topic `topic` of type `T` with QoS `qos`.
     pub fn new<T: RosType>(topic: &str, qos: Qos, direction: Direction) -> TapTopic {
         TapTopic {
-            info: TopicInfo::new(
-                topic,
-                T::TYPE_NAME,
-                T::definition(),
-                offered_qos_profiles_yaml(&[qos.recorded()], QosYamlStyle::default()),
-            ),
+            info: TopicInfo::new(topic, T::TYPE_NAME, T::definition(), qos_yaml(qos)),
             direction,
         }
     }
+
+    /// A service's event topic `<service>/_service_event` of event type `E`
+    /// (`pkg/srv/T_Event`), recorded as rosbag2 Jazzy records service introspection: schema
+    /// `ros2idl` (the only encoding in which every reader finds the `pkg/srv/...` types), the
+    /// type hash of `E`'s rosidl description.
+    pub fn service_event<E: RosType>(service: &str, qos: Qos) -> TapTopic {
+        let hash = rihs01(E::TYPE_NAME, &E::definition()).ok();
+        TapTopic {
+            info: TopicInfo::with_schema(
+                format!("{service}/{SERVICE_EVENT_SUFFIX}"),
+                E::TYPE_NAME,
+                ROS2IDL_SCHEMA_ENCODING,
+                E::idl(),
+                hash,
+                qos_yaml(qos),
+            ),
+            direction: Direction::Published,
+        }
+    }
+}
+
+/// The last name of a service's event topic (rcl's `RCL_SERVICE_INTROSPECTION_TOPIC_POSTFIX`).
+pub const SERVICE_EVENT_SUFFIX: &str = "_service_event";
+
+/// rosbag2's `offered_qos_profiles` YAML of one publisher with `qos`.
+fn qos_yaml(qos: Qos) -> String {
+    offered_qos_profiles_yaml(&[qos.recorded()], QosYamlStyle::default())
 }
 
 /// A sink for every message of the node.

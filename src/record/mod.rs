@@ -41,7 +41,7 @@ pub use recorder::{Recorder, RecorderHandle};
 pub use status::{RecorderState, RecorderStatus};
 pub use topic::{
     definition_text, BagTopic, TopicInfo, CDR_MESSAGE_ENCODING, DEFINITION_SEPARATOR,
-    OFFERED_QOS_PROFILES_KEY, ROS2MSG_SCHEMA_ENCODING,
+    OFFERED_QOS_PROFILES_KEY, ROS2IDL_SCHEMA_ENCODING, ROS2MSG_SCHEMA_ENCODING,
 };
 pub use warning::BagWarning;
 pub use writer::{BagWriteOptions, BagWriter, ChannelId, WrittenFile, ROS2_PROFILE};

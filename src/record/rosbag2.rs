@@ -294,10 +294,12 @@ fn repair(file: &Path, reader: &BagReader, info: &BagInfo) -> Result<PathBuf, Re
     let mut writer = crate::record::BagWriter::create(&tmp, &Default::default())?;
     let mut channels = std::collections::HashMap::new();
     for t in &info.topics {
-        let topic = TopicInfo::new(
+        let topic = TopicInfo::with_schema(
             t.topic.topic.clone(),
             t.topic.type_name.clone(),
+            t.topic.schema_encoding.clone(),
             t.topic.definition.clone(),
+            t.topic.type_hash.clone(),
             t.topic.offered_qos_profiles.clone().unwrap_or_default(),
         );
         channels.insert(t.topic.channel_id, writer.add_topic(&topic)?);

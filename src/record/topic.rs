@@ -5,8 +5,12 @@
 
 use std::sync::Arc;
 
+use crate::record::type_hash::rihs01;
+
 /// Schema encoding of ROS 2 `.msg` definitions.
 pub const ROS2MSG_SCHEMA_ENCODING: &str = "ros2msg";
+/// Schema encoding of ROS 2 IDL definitions (rosbag2 writes it for types it has as `.idl`).
+pub const ROS2IDL_SCHEMA_ENCODING: &str = "ros2idl";
 /// Message encoding of ROS 2 serialized messages (XCDR1 with the 4-byte encapsulation header).
 pub const CDR_MESSAGE_ENCODING: &str = "cdr";
 /// The channel metadata key rosbag2 stores each topic's offered QoS under.
@@ -29,11 +33,16 @@ pub struct TopicInfo {
     pub topic: String,
     /// ROS 2 type name `pkg/msg/Type`, e.g. `std_msgs/msg/Float64` (the MCAP schema name).
     pub type_name: String,
-    /// Full `ros2msg` definition text: the type's `.msg`, then each nested type after a
-    /// [`DEFINITION_SEPARATOR`] line and a `MSG: pkg/Type` line (see [`definition_text`]).
+    /// The schema's encoding: [`ROS2MSG_SCHEMA_ENCODING`] or [`ROS2IDL_SCHEMA_ENCODING`].
+    pub schema_encoding: String,
+    /// The schema's text. `ros2msg`: the type's `.msg`, then each nested type after a
+    /// [`DEFINITION_SEPARATOR`] line and a `MSG: pkg/Type` line (see [`definition_text`]);
+    /// `ros2idl`: each type after the separator and `IDL: pkg/sub/Type`.
     pub definition: String,
     /// rosbag2's `offered_qos_profiles` YAML (see [`crate::record::offered_qos_profiles_yaml`]).
     pub offered_qos_profiles: String,
+    /// The channel's `topic_type_hash` (`RIHS01_...`), if it has one.
+    pub type_hash: Option<String>,
 }
 
 impl TopicInfo {
@@ -44,11 +53,43 @@ impl TopicInfo {
         definition: impl Into<String>,
         offered_qos_profiles: impl Into<String>,
     ) -> Arc<Self> {
+        let (type_name, definition) = (type_name.into(), definition.into());
+        // As rosbag2 Jazzy's MCAP plugin does, for message types. A service's request or
+        // reply recorded as a topic gets none: rosbag2 records services as service events,
+        // and a reader that checks hashes (rosbags) cannot compute one for `pkg/srv/T_Request`
+        // and would refuse the whole bag. A definition that cannot be hashed (not one of
+        // ours) leaves the key out rather than stopping the recording.
+        let type_hash = if type_name.contains("/msg/") {
+            rihs01(&type_name, &definition).ok()
+        } else {
+            None
+        };
+        TopicInfo::with_schema(
+            topic,
+            type_name,
+            ROS2MSG_SCHEMA_ENCODING,
+            definition,
+            type_hash,
+            offered_qos_profiles,
+        )
+    }
+
+    /// A shareable topic description with its schema as given.
+    pub fn with_schema(
+        topic: impl Into<String>,
+        type_name: impl Into<String>,
+        schema_encoding: impl Into<String>,
+        definition: impl Into<String>,
+        type_hash: Option<String>,
+        offered_qos_profiles: impl Into<String>,
+    ) -> Arc<Self> {
         Arc::new(TopicInfo {
             topic: topic.into(),
             type_name: type_name.into(),
+            schema_encoding: schema_encoding.into(),
             definition: definition.into(),
             offered_qos_profiles: offered_qos_profiles.into(),
+            type_hash,
         })
     }
 }
@@ -92,10 +133,11 @@ pub struct BagTopic {
 }
 
 impl BagTopic {
-    /// True for a ROS 2 channel: `cdr` messages with a `ros2msg` schema.
+    /// True for a ROS 2 channel: `cdr` messages with a `ros2msg` or `ros2idl` schema.
     pub fn is_ros2(&self) -> bool {
         self.message_encoding == CDR_MESSAGE_ENCODING
-            && self.schema_encoding == ROS2MSG_SCHEMA_ENCODING
+            && [ROS2MSG_SCHEMA_ENCODING, ROS2IDL_SCHEMA_ENCODING]
+                .contains(&self.schema_encoding.as_str())
     }
 
     pub(crate) fn from_parts(

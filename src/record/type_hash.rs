@@ -55,7 +55,9 @@ fn primitive(base: &str) -> Option<(u32, u64)> {
         "uint64" => 9,
         "float32" => 10,
         "float64" => 11,
-        "char" => 13,
+        // rosidl maps the `.msg` `char` to uint8 (`char[16] client_gid` of ServiceEventInfo
+        // hashes as uint8[16]).
+        "char" => 3,
         "bool" => 15,
         "byte" => 16,
         "string" => 17,

@@ -20,10 +20,8 @@ use std::sync::Arc;
 
 use crate::record::error::RecordError;
 use crate::record::topic::{
-    TopicInfo, CDR_MESSAGE_ENCODING, OFFERED_QOS_PROFILES_KEY, ROS2MSG_SCHEMA_ENCODING,
-    TOPIC_TYPE_HASH_KEY,
+    TopicInfo, CDR_MESSAGE_ENCODING, OFFERED_QOS_PROFILES_KEY, TOPIC_TYPE_HASH_KEY,
 };
-use crate::record::type_hash::rihs01;
 
 /// The MCAP header profile rosbag2 writes.
 pub const ROS2_PROFILE: &str = "ros2";
@@ -291,7 +289,7 @@ impl<W: Write + Seek> BagWriter<W> {
                     .mcap
                     .add_schema(
                         &topic.type_name,
-                        ROS2MSG_SCHEMA_ENCODING,
+                        &topic.schema_encoding,
                         topic.definition.as_bytes(),
                     )
                     .map_err(|e| self.fail(e))?;
@@ -304,15 +302,8 @@ impl<W: Write + Seek> BagWriter<W> {
             OFFERED_QOS_PROFILES_KEY.to_string(),
             topic.offered_qos_profiles.clone(),
         );
-        // As rosbag2 Jazzy's MCAP plugin does, for message types. A service's request or
-        // reply recorded as a topic gets none: rosbag2 records services as service events,
-        // and a reader that checks hashes (rosbags) cannot compute one for `pkg/srv/T_Request`
-        // and would refuse the whole bag. A definition that cannot be hashed (not one of
-        // ours) leaves the key out rather than stopping the recording.
-        if topic.type_name.contains("/msg/") {
-            if let Ok(hash) = rihs01(&topic.type_name, &topic.definition) {
-                metadata.insert(TOPIC_TYPE_HASH_KEY.to_string(), hash);
-            }
+        if let Some(hash) = &topic.type_hash {
+            metadata.insert(TOPIC_TYPE_HASH_KEY.to_string(), hash.clone());
         }
         let id = self
             .mcap
@@ -569,7 +560,7 @@ mod tests {
                 let m = m.expect("message");
                 let schema = m.channel.schema.as_ref().expect("schema");
                 assert_eq!(m.channel.message_encoding, CDR_MESSAGE_ENCODING);
-                assert_eq!(schema.encoding, ROS2MSG_SCHEMA_ENCODING);
+                assert_eq!(schema.encoding, crate::record::ROS2MSG_SCHEMA_ENCODING);
                 Sent {
                     topic: m.channel.topic.clone(),
                     type_name: schema.name.clone(),

@@ -82,6 +82,7 @@ fn classify(topic: &str, type_name: &str) -> Option<(String, Role)> {
                 "dragline_msgs/msg/EquilibriumState",
                 "dragline_msgs/srv/Settle_Request",
                 "dragline_msgs/srv/Settle_Response",
+                "dragline_msgs/srv/Settle_Event",
                 "rcl_interfaces/msg/ParameterEvent",
             ];
             if known.contains(&topic) || node_types.contains(&type_name) {

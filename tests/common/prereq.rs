@@ -116,9 +116,13 @@ pub fn foxglove_js(test: &str) -> bool {
         .arg("--version")
         .output()
         .is_ok_and(|o| o.status.success());
-    let libs = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/js/node_modules/@foxglove/rosmsg2-serialization")
-        .is_dir();
+    let modules = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/js/node_modules");
+    let libs = [
+        "@foxglove/rosmsg2-serialization",
+        "@foxglove/ros2idl-parser",
+    ]
+    .iter()
+    .all(|m| modules.join(m).is_dir());
     if node && libs {
         return true;
     }

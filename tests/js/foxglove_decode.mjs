@@ -1,6 +1,7 @@
 // Decode every message of an MCAP bag with Foxglove's own libraries, as Foxglove does:
 // @mcap/core reads the records (CRCs checked, zstd/lz4 chunks via @mcap/support),
-// @foxglove/rosmsg parses each ros2msg schema (ros2: true), and
+// @foxglove/rosmsg parses each ros2msg schema (ros2: true), @foxglove/ros2idl-parser each
+// ros2idl one (as Foxglove's channel parser does: the first struct is the root), and
 // @foxglove/rosmsg2-serialization decodes each CDR payload. No fix-ups.
 // Usage: node foxglove_decode.mjs BAG.mcap [TOPIC ...]   (prints one JSON object on stdout:
 // per topic the decoded and failed counts and the first error; for each TOPIC named, its last
@@ -9,6 +10,7 @@ import { readFileSync } from "node:fs";
 import { McapStreamReader } from "@mcap/core";
 import { loadDecompressHandlers } from "@mcap/support";
 import { parse } from "@foxglove/rosmsg";
+import { parseRos2idl } from "@foxglove/ros2idl-parser";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 
 const [path, ...show] = process.argv.slice(2);
@@ -33,9 +35,15 @@ for (let rec; (rec = reader.nextRecord()); ) {
     let decoder;
     try {
       if (!schema) throw new Error(`no schema ${rec.schemaId}`);
-      if (schema.encoding !== "ros2msg") throw new Error(`schema encoding ${schema.encoding}`);
       if (rec.messageEncoding !== "cdr") throw new Error(`message encoding ${rec.messageEncoding}`);
-      decoder = new MessageReader(parse(text.decode(schema.data), { ros2: true }));
+      const definition = text.decode(schema.data);
+      if (schema.encoding === "ros2msg") {
+        decoder = new MessageReader(parse(definition, { ros2: true }));
+      } else if (schema.encoding === "ros2idl") {
+        decoder = new MessageReader(parseRos2idl(definition));
+      } else {
+        throw new Error(`schema encoding ${schema.encoding}`);
+      }
     } catch (e) {
       decoder = e instanceof Error ? e : new Error(String(e));
     }

@@ -2,7 +2,9 @@
 """Reads the node's bag files back with the independent Python readers and prints one JSON
 document: per file its header profile, summary statistics, chunk compression, channels with
 their schemas, metadata records and every message decoded from the schemas in the file alone
-(`mcap_ros2.decoder.DecoderFactory`, no ROS installation), as canonical plain values (see
+(`mcap_ros2.decoder.DecoderFactory` for `ros2msg` schemas; for `ros2idl` ones, which it does
+not read, the `rosbags` IDL parser and CDR deserializer; no ROS installation), as canonical
+plain values (see
 `canonical`, shared with node_record_peer.py so both sides compare equal).
 
   node_record_check.py FILE.mcap...            files with a summary (a finished bag)
@@ -28,10 +30,12 @@ except ImportError as err:  # pragma: no cover - reported by the Rust test
 
 def canonical(value):
     """A decoded message as JSON values: structs as dicts in field order, byte strings and
-    arrays as lists of ints or floats. Works on mcap_ros2 messages (slots) and on Cyclone DDS
-    IdlStruct dataclasses alike."""
+    arrays as lists of ints or floats. Works on mcap_ros2 messages (slots), rosbags messages and
+    Cyclone DDS IdlStruct dataclasses alike."""
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        # (rosbags' classes carry their type name as a field `__msgtype__`.)
+        return {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)
+                if not f.name.startswith("__")}
     if hasattr(value, "__slots__") and not isinstance(value, (str, bytes)):
         return {name: canonical(getattr(value, name)) for name in value.__slots__}
     if isinstance(value, (bytes, bytearray)):
@@ -41,6 +45,30 @@ def canonical(value):
     if hasattr(value, "tolist"):  # numpy arrays
         return value.tolist()
     return value
+
+
+SEPARATOR = "=" * 80
+
+
+def idl_decoder(schema):
+    """Decodes messages of a `ros2idl` schema (sections of 80 `=`, `IDL: pkg/sub/Type`, IDL)."""
+    from rosbags.typesys import Stores, get_typestore, get_types_from_idl
+
+    store = get_typestore(Stores.EMPTY)
+    types = {}
+    for section in schema.data.decode().split(SEPARATOR + "\n")[1:]:
+        types.update(get_types_from_idl(section.split("\n", 1)[1]))
+    store.register(types)
+    return lambda data: store.deserialize_cdr(data, schema.name)
+
+
+def decoder_for(factory, channel, schema):
+    if schema.encoding == "ros2idl":
+        return idl_decoder(schema)
+    decoder = factory.decoder_for(channel.message_encoding, schema)
+    if decoder is None:
+        raise RuntimeError(f"{channel.topic}: no decoder for {schema.encoding} / {channel.message_encoding}")
+    return decoder
 
 
 def message_entry(schema, channel, message, decoded):
@@ -73,7 +101,12 @@ def read_finished(path):
                 "has_qos": "offered_qos_profiles" in channel.metadata,
             })
         metadata = [{"name": m.name, "metadata": dict(m.metadata)} for m in reader.iter_metadata()]
-        messages = [message_entry(*m) for m in reader.iter_decoded_messages(log_time_order=False)]
+        factory, decoders = DecoderFactory(), {}
+        messages = []
+        for schema, channel, message in reader.iter_messages(log_time_order=False):
+            if channel.id not in decoders:
+                decoders[channel.id] = decoder_for(factory, channel, schema)
+            messages.append(message_entry(schema, channel, message, decoders[channel.id](message.data)))
         return {
             "path": path,
             "summary": True,
@@ -110,7 +143,7 @@ def read_recovering(path):
                     channel = channels[record.channel_id]
                     schema = schemas[channel.schema_id]
                     if channel.id not in decoders:
-                        decoders[channel.id] = factory.decoder_for(channel.message_encoding, schema)
+                        decoders[channel.id] = decoder_for(factory, channel, schema)
                     decoded = decoders[channel.id](record.data)
                     messages.append(message_entry(schema, channel, record, decoded))
         except Exception as err:  # noqa: BLE001 - the cut end of a killed recording

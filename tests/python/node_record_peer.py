@@ -10,7 +10,9 @@ received, so the Rust test can compare the node's bag with it.
    state has arrived;
 2. write HOIST on NS/hoist_length_cmd, then each drag length on NS/drag_length_cmd, waiting
    after each for the converged `state` answering it ({"step": ...});
-3. with SETTLE_DRAG, call NS/dragline_equilibrium/settle once ({"reply": ...});
+3. with SETTLE_DRAG, call NS/dragline_equilibrium/settle once ({"settle_call": ...} with the
+   client id and sequence number in rmw_cyclonedds' header and the request, then
+   {"reply": ...});
 4. keep listening 1.5 s, then stop taking and print {"done": ...}.
 Every sample taken is printed at once as {"rx": TOPIC, "t": UNIX_S, "value": ...} and every
 command written as {"tx": TOPIC, "t": UNIX_S, "value": ...} (values as node_record_check.py's
@@ -271,8 +273,9 @@ def mode_manoeuvre(dp, timeout, ns, hoist, drags, settle_drag):
         listener.sleep(0.2)
         client_id = req_w.instance_handle & 0xFFFFFFFFFFFFFFFF
         req = Settle_Request_(client_id, 1, hoist, settle_drag, 0.0)
-        emit({"tx": f"{service}Request", "t": time.time(),
-              "value": {"hoist_length": hoist, "drag_length": settle_drag, "boom_azimuth": 0.0}})
+        emit({"settle_call": {"client_id": client_id, "seq": 1, "t": time.time(),
+                              "request": {"hoist_length": hoist, "drag_length": settle_drag,
+                                          "boom_azimuth": 0.0}}})
         req_w.write(req)
         end = time.monotonic() + timeout
         reply = None

@@ -1,7 +1,7 @@
 //! The `dragline_msgs` interface package (`msg/` at the repository root): the node's own
 //! messages and the `Settle` service. Their definition texts are the package's files.
 
-use super::{ros_message, Header, Point, Pose, TypeInfo};
+use super::{ros_message, Header, Point, Pose, ServiceEventInfo, TypeInfo};
 
 /// The package name.
 pub const DRAGLINE_MSGS: &str = "dragline_msgs";
@@ -149,6 +149,29 @@ ros_message! {
     }
 }
 
+/// rosidl's text of a service event type (not a file of the package: rosidl generates it from
+/// the `.srv`), fields spelled in full so that a reader finds the `srv` halves by name.
+const SETTLE_EVENT_TEXT: &str = "service_msgs/ServiceEventInfo info
+dragline_msgs/srv/Settle_Request[<=1] request
+dragline_msgs/srv/Settle_Response[<=1] response
+";
+
+ros_message! {
+    /// `dragline_msgs/srv/Settle_Event`: one `~/settle` request or response as Jazzy's service
+    /// introspection publishes it on `~/settle/_service_event` (and rosbag2 records it): the
+    /// request alone on REQUEST_RECEIVED, the response alone on RESPONSE_SENT.
+    #[derive(Default)]
+    pub struct SettleEvent = "dragline_msgs/srv/Settle_Event", text = SETTLE_EVENT_TEXT;
+    {
+        /// Which event, when, and which call.
+        info: ServiceEventInfo => "service_msgs/ServiceEventInfo",
+        /// The request (at most one).
+        request: Vec<SettleRequest> => "dragline_msgs/srv/Settle_Request[<=1]",
+        /// The response (at most one).
+        response: Vec<SettleResponse> => "dragline_msgs/srv/Settle_Response[<=1]",
+    }
+}
+
 /// The ros2-client service type of `~/settle`: DDS types
 /// `dragline_msgs::srv::dds_::Settle_Request_` and `…Settle_Response_`.
 pub fn settle_service_type_name() -> ros2_client::ServiceTypeName {
@@ -165,5 +188,6 @@ pub(super) fn dragline_types() -> Vec<TypeInfo> {
         TypeInfo::of::<EquilibriumState>(),
         TypeInfo::of::<SettleRequest>(),
         TypeInfo::of::<SettleResponse>(),
+        TypeInfo::of::<SettleEvent>(),
     ]
 }

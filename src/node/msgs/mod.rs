@@ -24,6 +24,7 @@
 //! for both distributions.
 
 mod dragline;
+pub mod idl;
 mod stamp;
 mod standard;
 
@@ -63,6 +64,11 @@ pub trait RosType: ros2_client::Message + 'static {
     /// The rosbag2 `ros2msg` full definition (see the module doc).
     fn definition() -> String {
         full_definition(&TypeInfo::of::<Self>())
+    }
+
+    /// The rosbag2 `ros2idl` definition ([`idl::idl_definition`]).
+    fn idl() -> String {
+        idl::idl_definition(&TypeInfo::of::<Self>())
     }
 
     /// The ros2-client type name (`MessageTypeName::new("pkg", "Type")`), which gives the DDS
@@ -142,24 +148,30 @@ pub fn field_spelling(type_name: &str) -> String {
 /// depth first over each type's dependencies in name order, every type once, each after the
 /// separator and `MSG: pkg/Type` ([`crate::record::definition_text`]).
 pub fn full_definition(root: &TypeInfo) -> String {
-    fn append(
-        t: &TypeInfo,
-        seen: &mut BTreeSet<&'static str>,
-        out: &mut Vec<(String, &'static str)>,
-    ) {
+    let nested: Vec<(String, &'static str)> = dependencies(root)
+        .iter()
+        .map(|d| (field_spelling(d.type_name), d.msg_text))
+        .collect();
+    let pairs: Vec<(&str, &str)> = nested.iter().map(|(n, t)| (n.as_str(), *t)).collect();
+    crate::record::definition_text(root.msg_text, &pairs)
+}
+
+/// Every type `root` depends on, each once, in rosbag2's order: depth first, each level sorted
+/// by name.
+pub fn dependencies(root: &TypeInfo) -> Vec<TypeInfo> {
+    fn append(t: &TypeInfo, seen: &mut BTreeSet<&'static str>, out: &mut Vec<TypeInfo>) {
         let mut deps = (t.nested)();
         deps.sort_by_key(|d| field_spelling(d.type_name));
         for d in deps {
             if seen.insert(d.type_name) {
-                out.push((field_spelling(d.type_name), d.msg_text));
+                out.push(d);
                 append(&d, seen, out);
             }
         }
     }
-    let mut nested = Vec::new();
-    append(root, &mut BTreeSet::new(), &mut nested);
-    let pairs: Vec<(&str, &str)> = nested.iter().map(|(n, t)| (n.as_str(), *t)).collect();
-    crate::record::definition_text(root.msg_text, &pairs)
+    let mut out = Vec::new();
+    append(root, &mut BTreeSet::new(), &mut out);
+    out
 }
 
 /// Field types that may contain message types: implemented for primitives (nothing), for
@@ -308,6 +320,18 @@ mod tests {
         expect.extend_from_slice(&4.3f64.to_le_bytes());
         assert_eq!(b, expect);
         assert_eq!(from_cdr::<Float64>(&b), Ok(Float64 { data: 4.3 }));
+    }
+
+    #[test]
+    fn service_event_info_has_jazzys_type_hash() {
+        // The hash rosidl generates for service_msgs/msg/ServiceEventInfo (Jazzy).
+        assert_eq!(
+            crate::record::type_hash::rihs01(
+                ServiceEventInfo::TYPE_NAME,
+                &ServiceEventInfo::definition()
+            ),
+            Ok("RIHS01_41bcbbe07a75c9b52bc96bfd5c24d7f0fc0a08c0cb7921b3373c5732345a6f45".into())
+        );
     }
 
     #[test]

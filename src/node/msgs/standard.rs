@@ -436,6 +436,34 @@ impl Log {
     pub const FATAL: u8 = 50;
 }
 
+ros_message! {
+    /// `service_msgs/msg/ServiceEventInfo`: what a service event records of one request or
+    /// response (REP 2012 service introspection, Jazzy).
+    #[derive(Default, Copy, Eq)]
+    pub struct ServiceEventInfo = "service_msgs/msg/ServiceEventInfo", text = include_str!("defs/service_msgs/ServiceEventInfo.msg");
+    {
+        /// [`ServiceEventInfo::REQUEST_RECEIVED`] or [`ServiceEventInfo::RESPONSE_SENT`] here.
+        event_type: u8 => "uint8",
+        /// When the event happened.
+        stamp: Time => "builtin_interfaces/Time",
+        /// The client's id: the GUID the request names its client by.
+        client_gid: [u8; 16] => "char[16]",
+        /// The request's sequence number at its client.
+        sequence_number: i64 => "int64",
+    }
+}
+
+impl ServiceEventInfo {
+    /// A client sent a request.
+    pub const REQUEST_SENT: u8 = 0;
+    /// A server took a request.
+    pub const REQUEST_RECEIVED: u8 = 1;
+    /// A server sent a response.
+    pub const RESPONSE_SENT: u8 = 2;
+    /// A client took a response.
+    pub const RESPONSE_RECEIVED: u8 = 3;
+}
+
 /// Every standard type in this module.
 pub(super) fn standard_types() -> Vec<TypeInfo> {
     vec![
@@ -461,5 +489,6 @@ pub(super) fn standard_types() -> Vec<TypeInfo> {
         TypeInfo::of::<DiagnosticStatus>(),
         TypeInfo::of::<DiagnosticArray>(),
         TypeInfo::of::<Log>(),
+        TypeInfo::of::<ServiceEventInfo>(),
     ]
 }
