@@ -13,6 +13,9 @@
 //!   same parameter services; another reads `/parameter_events` as rclcpp does (reliable,
 //!   volatile) and must see the change it made.
 //!
+//! First, a Cyclone peer reads `ros_discovery_info` and the DDS built-in endpoint topics: the
+//! node's entry lists its endpoints (see [`assert_discovery_lists_the_node`]).
+//!
 //! The clients take turns rather than overlapping: every client of a service reads every reply
 //! on its reply topic, and a peer that decodes another layout's reply with its own type (as
 //! these typed test peers do) could fail on it; rmw_fastrtps and rmw_cyclonedds filter before
@@ -98,6 +101,56 @@ fn names(v: &Value) -> Vec<String> {
         .unwrap_or_default()
 }
 
+/// Every rmw learns which node owns which endpoint from `ros_discovery_info`: the node's entry
+/// must list every reader and writer of its participant that belongs to the node (all but
+/// ros2-client's own `ros_discovery_info` and `rt/clock` readers, which rclcpp would not have
+/// at `use_sim_time:=false`), and `/parameter_events` must have a volatile writer, as rclcpp's
+/// (ros2-client's own transient-local one stays idle beside it).
+fn assert_discovery_lists_the_node() {
+    let peer = cyclone(&["discovery", NODE, TIMEOUT]);
+    let d = &peer.values("discovery")[0];
+    let listed_readers = names(&d["listed_readers"]);
+    let unlisted_readers = names(&d["unlisted_readers"]);
+    let infrastructure = ["ros_discovery_info", "rt/clock"];
+    assert!(
+        unlisted_readers
+            .iter()
+            .all(|r| infrastructure.contains(&r.as_str())),
+        "readers missing from ros_discovery_info: {unlisted_readers:?}"
+    );
+    assert_eq!(names(&d["unlisted_writers"]), Vec::<String>::new(), "{d}");
+    let service = |s: &str| format!("rq{NODE}/{s}Request");
+    let mut wanted: Vec<String> = [
+        "rt/dragline/hoist_length_cmd",
+        "rt/dragline/drag_length_cmd",
+        "rt/dragline/boom_azimuth_cmd",
+        "rt/dragline/command",
+    ]
+    .map(str::to_owned)
+    .to_vec();
+    for s in [
+        "settle",
+        "list_parameters",
+        "get_parameters",
+        "get_parameter_types",
+        "set_parameters",
+        "set_parameters_atomically",
+        "describe_parameters",
+    ] {
+        wanted.push(service(s));
+    }
+    for w in &wanted {
+        assert!(listed_readers.contains(w), "{w} not listed: {d}");
+    }
+    let durability = names(&d["writer_durability"]["rt/parameter_events"]);
+    assert!(durability.iter().any(|x| x == "volatile"), "{d}");
+    for (topic, kinds) in d["writer_durability"].as_object().into_iter().flatten() {
+        if topic.starts_with("rt/dragline/tension/") || topic == "rt/dragline/state" {
+            assert_eq!(names(kinds), ["transient_local"], "{topic} is latched");
+        }
+    }
+}
+
 #[test]
 fn fastdds_and_cyclone_clients_share_one_node_with_no_flags() {
     if !preflight("node_interop", true) || !prereq::fastdds_peer("node_interop") {
@@ -107,6 +160,9 @@ fn fastdds_and_cyclone_clients_share_one_node_with_no_flags() {
     let node = NodeProcess::start_settled(DOMAIN, &[]);
     let hoist = ft(PAPER_HOIST_FT);
     let (d1, d2, d_settle) = (ft(14.6), ft(14.1), ft(14.4));
+
+    // 0. Discovery as rmw presents a node: ros_discovery_info lists the node's endpoints.
+    assert_discovery_lists_the_node();
 
     // 1. Cyclone first.
     let before = cyclone_settle(hoist, d_settle);

@@ -22,6 +22,10 @@ Modes (one JSON object per line on stdout; "READY" once the entities exist):
   parameter_events NODE TIMEOUT NAME   read rt/parameter_events as rclcpp does (reliable, volatile,
                                        keep-last 1000); READY once matched; print each event
                                        of NODE; exit 0 at the first that changes NAME
+  discovery NODE TIMEOUT               read ros_discovery_info (rmw_dds_common, as every rmw does)
+                                       and the DDS built-in endpoint topics; print which of the
+                                       node's participant's readers and writers the node's entry
+                                       lists, and each writer's durability
   (NODE is the node's fully qualified name, e.g. /dragline/dragline_equilibrium; replies that
   do not carry our client id and sequence number are printed as {"ignored_reply": ...}.)
 Exit 0 on success, 2 on timeout.
@@ -35,6 +39,7 @@ import sys
 import time
 from dataclasses import dataclass
 
+from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication, BuiltinTopicDcpsSubscription
 from cyclonedds.core import Qos, Policy
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.idl import IdlStruct
@@ -237,6 +242,25 @@ class ParameterEvent_(IdlStruct, typename="rcl_interfaces::msg::dds_::ParameterE
     new_parameters: t.sequence[Parameter_]
     changed_parameters: t.sequence[Parameter_]
     deleted_parameters: t.sequence[Parameter_]
+
+
+@dataclass
+class Gid_(IdlStruct, typename="rmw_dds_common::msg::dds_::Gid_"):
+    data: t.array[t.uint8, 16]
+
+
+@dataclass
+class NodeEntitiesInfo_(IdlStruct, typename="rmw_dds_common::msg::dds_::NodeEntitiesInfo_"):
+    node_namespace: str
+    node_name: str
+    reader_gid_seq: t.sequence[Gid_]
+    writer_gid_seq: t.sequence[Gid_]
+
+
+@dataclass
+class ParticipantEntitiesInfo_(IdlStruct, typename="rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"):
+    gid: Gid_
+    node_entities_info_seq: t.sequence[NodeEntitiesInfo_]
 
 
 # rcl_interfaces/msg/ParameterType.
@@ -486,6 +510,51 @@ def mode_parameter_events(dp, node, timeout, name):
     return 2
 
 
+def mode_discovery(dp, node, timeout):
+    ns, name = node.rsplit("/", 1)
+    ns = ns or "/"
+    info_reader = DataReader(dp, Topic(dp, "ros_discovery_info", ParticipantEntitiesInfo_),
+                             qos=qos(durability_transient_local=True, depth=1))
+    readers = BuiltinDataReader(dp, BuiltinTopicDcpsSubscription)
+    writers = BuiltinDataReader(dp, BuiltinTopicDcpsPublication)
+    emit("READY")
+    entry, endpoints = None, {"R": {}, "W": {}}
+    end = time.monotonic() + timeout
+    found_at = None
+    while time.monotonic() < end:
+        for info in info_reader.take(N=10):
+            for n in info.node_entities_info_seq:
+                if n.node_namespace == ns and n.node_name == name:
+                    entry = (bytes(info.gid.data[:12]), {bytes(g.data) for g in n.reader_gid_seq},
+                             {bytes(g.data) for g in n.writer_gid_seq})
+                    found_at = found_at or time.monotonic()
+        for kind, r in (("R", readers), ("W", writers)):
+            for e in r.take(N=100):
+                endpoints[kind][e.key.bytes] = e
+        # Once the node is found, give the built-in topics 3 s more to name every endpoint.
+        if found_at is not None and time.monotonic() - found_at > 3.0:
+            break
+        time.sleep(0.05)
+    if entry is None:
+        emit({"error": f"no ros_discovery_info entry for {node} within {timeout} s"})
+        return 2
+    prefix, listed_r, listed_w = entry
+    report = {"listed_readers": [], "unlisted_readers": [], "listed_writers": [],
+              "unlisted_writers": [], "writer_durability": {}}
+    for kind, listed, key in (("R", listed_r, "readers"), ("W", listed_w, "writers")):
+        for guid, e in sorted(endpoints[kind].items(), key=lambda kv: kv[1].topic_name):
+            if guid[:12] != prefix:
+                continue
+            report[("listed_" if guid in listed else "unlisted_") + key].append(e.topic_name)
+            if kind == "W":
+                durable = Policy.Durability.TransientLocal in e.qos
+                report["writer_durability"].setdefault(e.topic_name, []).append(
+                    "transient_local" if durable else "volatile")
+    report["listed_gids"] = {"readers": len(listed_r), "writers": len(listed_w)}
+    emit({"discovery": report})
+    return 0
+
+
 def main(argv):
     mode = argv[1]
     # rmw_cyclonedds maps ROS_DOMAIN_ID onto the DDS domain id; do the same.
@@ -502,6 +571,8 @@ def main(argv):
         return mode_list_parameters(dp, argv[2], float(argv[3]))
     if mode == "get_parameters":
         return mode_get_parameters(dp, argv[2], float(argv[3]), argv[4])
+    if mode == "discovery":
+        return mode_discovery(dp, argv[2], float(argv[3]))
     if mode == "parameter_events":
         return mode_parameter_events(dp, argv[2], float(argv[3]), argv[4])
     if mode == "set_parameters" and len(argv) > 4 and (len(argv) - 4) % 3 == 0:
