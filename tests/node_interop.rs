@@ -31,7 +31,7 @@ use std::time::Duration;
 
 use common::node::*;
 use common::paper::{ft, PAPER_HOIST_FT};
-use common::peer::PyPeer;
+use common::peer::{tf_rate_set_args, PyPeer};
 use common::prereq;
 use serde_json::Value;
 
@@ -283,17 +283,7 @@ fn fastdds_and_cyclone_clients_share_one_node_with_no_flags() {
         DOMAIN,
         &["parameter_events", NODE, TIMEOUT, "tf_rate"],
     );
-    let set = cyclone(&[
-        "set_parameters",
-        NODE,
-        TIMEOUT,
-        "tf_rate",
-        "double",
-        "5.0",
-        "tf_rate",
-        "string",
-        "fast",
-    ]);
+    let set = cyclone(&tf_rate_set_args(NODE, TIMEOUT));
     let results: Vec<Value> = set.values("set_parameters");
     assert_eq!(results.len(), 2, "{:#?}", set.seen);
     assert_eq!(results[0]["results"][0]["successful"], true, "{results:?}");

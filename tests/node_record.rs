@@ -1,6 +1,7 @@
 //! The node's own bag, read back with an independent reader: the real binary records while an
-//! Eclipse Cyclone DDS peer (tests/python/node_record_peer.py) drives the paper's manoeuvre and
-//! listens to every output; the bag is then decoded by the Python `mcap` and
+//! Eclipse Cyclone DDS peer (tests/python/node_record_peer.py) drives the paper's manoeuvre,
+//! calls `~/settle` and listens to every output, and another sets a parameter as `ros2 param
+//! set` does; SIGINT ends the run. The bag is then decoded by the Python `mcap` and
 //! `mcap-ros2-support` packages from the schemas in the file alone
 //! (tests/python/node_record_check.py) and compared with what the peer sent and received.
 //!
@@ -27,7 +28,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use common::node::*;
 use common::paper::{ft, PAPER_DRAG_FT, PAPER_HOIST_FT};
-use common::peer::PyPeer;
+use common::peer::{tf_rate_set_args, PyPeer};
 use common::prereq;
 use serde_json::Value;
 
@@ -76,6 +77,7 @@ fn outputs() -> Vec<(String, &'static str)> {
 const HOIST_CMD: &str = "/dragline/hoist_length_cmd";
 const DRAG_CMD: &str = "/dragline/drag_length_cmd";
 const SETTLE_EVENTS: &str = "/dragline/dragline_equilibrium/settle/_service_event";
+const PARAMETER_EVENTS: &str = "/parameter_events";
 
 fn unix_ns() -> u64 {
     SystemTime::now()
@@ -282,10 +284,15 @@ fn run_peer(domain: u16, args: &[String]) -> PyPeer {
 }
 
 fn stop_with_sigterm(node: &mut NodeProcess) {
-    node.signal("TERM");
+    stop_with(node, "TERM");
+}
+
+/// Sends `SIG<signal>` and waits for a clean exit with the bag finished.
+fn stop_with(node: &mut NodeProcess, signal: &str) {
+    node.signal(signal);
     let status = node
         .wait_exit(Duration::from_secs(10))
-        .expect("exit after SIGTERM");
+        .unwrap_or_else(|| panic!("no exit after SIG{signal}"));
     assert!(
         status.success(),
         "exit status {status:?}:\n{}",
@@ -307,7 +314,7 @@ fn stamp_ns(v: &Value) -> u64 {
 }
 
 #[test]
-fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
+fn a_runs_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     if !preflight("node_record", true) || !prereq::mcap_python("node_record") {
         return;
     }
@@ -328,7 +335,17 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
         .collect::<Vec<_>>()
         .join("\n");
     assert_eq!(code, Some(0), "peer failed:\n{seen}");
-    stop_with_sigterm(&mut node);
+    // `ros2 param set` as a Cyclone install sends it: an accepted change, then one refused.
+    let set_args = tf_rate_set_args("/dragline/dragline_equilibrium", "60");
+    let mut set = PyPeer::start_ready("cyclone_peer.py", domain, &set_args);
+    assert_eq!(
+        set.finish(Duration::from_secs(90)),
+        Some(0),
+        "{:?}",
+        set.seen
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    stop_with(&mut node, "INT");
     let t_end = unix_ns();
     let stop_ns = ns_of(f64_of(&peer.values("done")[0]));
 
@@ -367,6 +384,7 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     expected.insert(HOIST_CMD.into(), "std_msgs/msg/Float64");
     expected.insert(DRAG_CMD.into(), "std_msgs/msg/Float64");
     expected.insert(SETTLE_EVENTS.into(), "dragline_msgs/srv/Settle_Event");
+    expected.insert(PARAMETER_EVENTS.into(), "rcl_interfaces/msg/ParameterEvent");
     let channels: BTreeMap<String, &str> = file["channels"]
         .as_array()
         .expect("channels")
@@ -390,9 +408,13 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
         .collect();
     assert_eq!(channels, expected);
 
-    // Metadata: the rig as loaded and the parameters.
+    // Metadata: the rig as loaded and the parameters, at startup and after the change.
     let meta = file["metadata"].as_array().expect("metadata");
-    assert_eq!(meta.len(), 1, "{meta:?}");
+    assert_eq!(meta.len(), 2, "{meta:?}");
+    let changed = meta[1]["metadata"]["parameters"]
+        .as_str()
+        .unwrap_or_default();
+    assert!(changed.contains("    tf_rate: 5.0\n"), "{changed}");
     let m = &meta[0]["metadata"];
     assert_eq!(meta[0]["name"], "dragline");
     assert_eq!(m["node_name"], "dragline_equilibrium");
@@ -435,6 +457,8 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
                 Some(stamp_ns(&v["markers"][0]["header"]["stamp"]))
             } else if topic == SETTLE_EVENTS {
                 Some(stamp_ns(&v["info"]["stamp"]))
+            } else if topic == PARAMETER_EVENTS {
+                Some(stamp_ns(&v["stamp"]))
             } else {
                 None
             };
@@ -458,6 +482,7 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
     }
     assert_eq!(tx[DRAG_CMD].len(), PAPER_DRAG_FT.len());
     assert_settle_events(&topics[SETTLE_EVENTS], &peer);
+    assert_parameter_events(&topics[PARAMETER_EVENTS]);
 
     // Every output: what the peer received is an unbroken run of the bag.
     let rx = peer_lines(&peer, "rx");
@@ -548,6 +573,41 @@ fn sigterm_bag_holds_the_paper_manoeuvre_as_the_peer_saw_it() {
 /// The `~/settle` call as its two service events: REQUEST_RECEIVED (1) with the request the
 /// peer sent, then RESPONSE_SENT (2) with the reply it got, both naming the call as
 /// rmw_cyclonedds' header did (client id, sequence number 1) and stamped in order.
+/// `/parameter_events` as rclcpp publishes it: at startup every parameter as new, then the one
+/// accepted change (the refused one publishes nothing).
+fn assert_parameter_events(events: &[Value]) {
+    assert_eq!(events.len(), 2, "{events:?}");
+    let (startup, change) = (&events[0]["value"], &events[1]["value"]);
+    for e in [startup, change] {
+        assert_eq!(e["node"], "/dragline/dragline_equilibrium");
+        assert_eq!(e["deleted_parameters"], serde_json::json!([]));
+    }
+    let new = startup["new_parameters"]
+        .as_array()
+        .expect("new parameters");
+    let names: Vec<&str> = new.iter().filter_map(|p| p["name"].as_str()).collect();
+    for n in [
+        "tf_rate",
+        "transient_rate",
+        "service_mapping",
+        "use_sim_time",
+        "record",
+    ] {
+        assert!(names.contains(&n), "{n} not announced: {names:?}");
+    }
+    let tf = new
+        .iter()
+        .find(|p| p["name"] == "tf_rate")
+        .expect("tf_rate");
+    assert_eq!(tf["value"]["type"], 3);
+    assert_eq!(f64_of(&tf["value"]["double_value"]), 10.0);
+    let changed = change["changed_parameters"].as_array().expect("changed");
+    assert_eq!(changed.len(), 1, "{change}");
+    assert_eq!(changed[0]["name"], "tf_rate");
+    assert_eq!(f64_of(&changed[0]["value"]["double_value"]), 5.0);
+    assert_eq!(change["new_parameters"], serde_json::json!([]));
+}
+
 fn assert_settle_events(events: &[Value], peer: &PyPeer) {
     let call = &peer.values("settle_call")[0];
     assert_eq!(events.len(), 2, "{events:?}");

@@ -6,7 +6,7 @@
 //! Semantics follow rclcpp: `list_parameters` filters by prefixes and depth, unknown names get
 //! `NOT_SET`, `set_parameters` gives one result per parameter, `set_parameters_atomically`
 //! applies all or none. Every accepted value is published on `/parameter_events` (rclcpp's
-//! QoS: reliable, volatile, keep-last 1000). `use_sim_time` is declared as rclcpp declares it;
+//! QoS: reliable, volatile, keep-last 1000) and recorded. `use_sim_time` is declared as rclcpp declares it;
 //! the node stamps with the system clock whatever its value.
 
 use std::sync::{Arc, Mutex};
@@ -25,9 +25,11 @@ use serde::Serialize;
 
 use crate::node::error::NodeError;
 use crate::node::interface::{PARAMETER_EVENTS_QOS, SERVICE_QOS};
+use crate::node::msgs::{self, RosType};
 use crate::node::params::{param_doc, ParamDoc, ParamKind, ParamPhase, PARAMETERS};
 use crate::node::rpc::{Layout, RpcServer};
 use crate::node::settings::SharedSettings;
+use crate::node::tap::{Direction, TapPoint, TapTopic};
 
 /// rclcpp's built-in parameter.
 pub const USE_SIM_TIME: &str = "use_sim_time";
@@ -36,8 +38,11 @@ pub const USE_SIM_TIME: &str = "use_sim_time";
 pub struct ParamStore {
     settings: SharedSettings,
     use_sim_time: Mutex<bool>,
-    events: ros2_client::Publisher<raw::ParameterEvent>,
+    events: ros2_client::Publisher<msgs::ParameterEvent>,
     node: String,
+    /// Where the events are recorded (`/parameter_events` in the bag).
+    tap: TapPoint,
+    tap_topic: TapTopic,
 }
 
 impl ParamStore {
@@ -161,13 +166,15 @@ impl ParamStore {
         if new.is_empty() && changed.is_empty() {
             return;
         }
-        let event = raw::ParameterEvent {
-            stamp: ros2_client::builtin_interfaces::Time::now(),
+        let event = msgs::ParameterEvent {
+            stamp: msgs::Time::now(),
             node: self.node.clone(),
-            new_parameters: new,
-            changed_parameters: changed,
+            new_parameters: new.into_iter().map(parameter_msg).collect(),
+            changed_parameters: changed.into_iter().map(parameter_msg).collect(),
             deleted_parameters: vec![],
         };
+        let sent_ns = u64::try_from(event.stamp.to_nanos()).ok();
+        self.tap.message(&self.tap_topic, &event, sent_ns);
         if let Err(e) = self.events.publish(event) {
             tracing::warn!("/parameter_events: cannot publish: {e:?}");
         }
@@ -186,6 +193,26 @@ impl ParamStore {
             })
             .collect();
         self.event(all, vec![]);
+    }
+}
+
+/// ros2-client's wire struct of a parameter as the `rcl_interfaces` message.
+fn parameter_msg(p: raw::Parameter) -> msgs::Parameter {
+    let v = p.value;
+    msgs::Parameter {
+        name: p.name,
+        value: msgs::ParameterValue {
+            r#type: v.ptype,
+            bool_value: v.boolean_value,
+            integer_value: v.int_value,
+            double_value: v.double_value,
+            string_value: v.string_value,
+            byte_array_value: v.byte_array,
+            bool_array_value: v.bool_array,
+            integer_array_value: v.int_array,
+            double_array_value: v.double_array,
+            string_array_value: v.string_array,
+        },
     }
 }
 
@@ -311,12 +338,13 @@ impl ParamServices {
         settings: SharedSettings,
         use_sim_time: bool,
         prefer: Layout,
+        tap: TapPoint,
     ) -> Result<ParamServices, NodeError> {
         let topic = node
             .create_topic(
                 &Name::new("/", "parameter_events")
                     .map_err(|e| NodeError::create("/parameter_events", e))?,
-                ros2_client::MessageTypeName::new("rcl_interfaces", "ParameterEvent"),
+                msgs::ParameterEvent::message_type_name(),
                 &PARAMETER_EVENTS_QOS.ros2_client(),
             )
             .map_err(|e| NodeError::create("/parameter_events", e))?;
@@ -328,6 +356,12 @@ impl ParamServices {
             use_sim_time: Mutex::new(use_sim_time),
             events,
             node: fqn.to_owned(),
+            tap,
+            tap_topic: TapTopic::new::<msgs::ParameterEvent>(
+                "/parameter_events",
+                PARAMETER_EVENTS_QOS,
+                Direction::Published,
+            ),
         });
         Ok(ParamServices {
             store,

@@ -266,8 +266,14 @@ pub async fn run(
         overrides.get(param_services::USE_SIM_TIME),
         Some(crate::node::rcl::value::ParamValue::Bool(true))
     );
-    let param_services =
-        ParamServices::create(&mut node, &fqn, Arc::clone(&settings), use_sim_time, prefer)?;
+    let param_services = ParamServices::create(
+        &mut node,
+        &fqn,
+        Arc::clone(&settings),
+        use_sim_time,
+        prefer,
+        tap.clone(),
+    )?;
     tasks.push(tokio::spawn(param_services.serve()));
     let own = context.participant_entities_info().gid();
     tasks.extend(peers::watch_duplicates(

@@ -4,8 +4,8 @@
 //! as they are (or were) on the wire.
 //!
 //! The MCAP recorder attaches as it is: [`crate::record::RecorderHandle`] implements [`Tap`].
-//! Not tapped: the parameter services and `/parameter_events`, and what ros2-client handles
-//! itself (`ros_discovery_info`).
+//! Not tapped: the parameter services (their effect is in `/parameter_events`, which is), and
+//! what ros2-client handles itself (`ros_discovery_info`).
 
 use std::sync::Arc;
 

@@ -158,3 +158,15 @@ pub fn paper_manoeuvre_peer(domain: u16) -> PyPeer {
         ],
     )
 }
+
+/// `cyclone_peer.py set_parameters` triples for one accepted change (`tf_rate` to 5.0 Hz) and
+/// one the node refuses (`tf_rate` as a string), in that order.
+pub const TF_RATE_SET_THEN_REFUSED: [&str; 6] =
+    ["tf_rate", "double", "5.0", "tf_rate", "string", "fast"];
+
+/// `cyclone_peer.py set_parameters NODE TIMEOUT` with [`TF_RATE_SET_THEN_REFUSED`].
+pub fn tf_rate_set_args<'a>(node: &'a str, timeout: &'a str) -> Vec<&'a str> {
+    let mut args = vec!["set_parameters", node, timeout];
+    args.extend(TF_RATE_SET_THEN_REFUSED);
+    args
+}

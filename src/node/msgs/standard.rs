@@ -437,6 +437,66 @@ impl Log {
 }
 
 ros_message! {
+    /// `rcl_interfaces/msg/ParameterValue`: one parameter value, its `type` saying which field
+    /// holds it (`rcl_interfaces/msg/ParameterType`: 1 bool, 2 integer, 3 double, 4 string, ...).
+    #[derive(Default)]
+    pub struct ParameterValue = "rcl_interfaces/msg/ParameterValue", text = include_str!("defs/rcl_interfaces/ParameterValue.msg");
+    {
+        /// Which field holds the value (0: not set).
+        r#type: u8 => "uint8",
+        /// A bool.
+        bool_value: bool => "bool",
+        /// An integer.
+        integer_value: i64 => "int64",
+        /// A double.
+        double_value: f64 => "float64",
+        /// A string.
+        string_value: String => "string",
+        /// Bytes.
+        byte_array_value: Vec<u8> => "byte[]",
+        /// Bools.
+        bool_array_value: Vec<bool> => "bool[]",
+        /// Integers.
+        integer_array_value: Vec<i64> => "int64[]",
+        /// Doubles.
+        double_array_value: Vec<f64> => "float64[]",
+        /// Strings.
+        string_array_value: Vec<String> => "string[]",
+    }
+}
+
+ros_message! {
+    /// `rcl_interfaces/msg/Parameter`: a parameter's full name and value.
+    #[derive(Default)]
+    pub struct Parameter = "rcl_interfaces/msg/Parameter", text = include_str!("defs/rcl_interfaces/Parameter.msg");
+    {
+        /// Full name.
+        name: String => "string",
+        /// Value.
+        value: ParameterValue => "rcl_interfaces/ParameterValue",
+    }
+}
+
+ros_message! {
+    /// `rcl_interfaces/msg/ParameterEvent`: what `/parameter_events` carries, one atomic change
+    /// of a node's parameters.
+    #[derive(Default)]
+    pub struct ParameterEvent = "rcl_interfaces/msg/ParameterEvent", text = include_str!("defs/rcl_interfaces/ParameterEvent.msg");
+    {
+        /// When it happened.
+        stamp: Time => "builtin_interfaces/Time",
+        /// The node's fully qualified name.
+        node: String => "string",
+        /// Parameters declared.
+        new_parameters: Vec<Parameter> => "rcl_interfaces/Parameter[]",
+        /// Parameters whose value changed.
+        changed_parameters: Vec<Parameter> => "rcl_interfaces/Parameter[]",
+        /// Parameters removed.
+        deleted_parameters: Vec<Parameter> => "rcl_interfaces/Parameter[]",
+    }
+}
+
+ros_message! {
     /// `service_msgs/msg/ServiceEventInfo`: what a service event records of one request or
     /// response (REP 2012 service introspection, Jazzy).
     #[derive(Default, Copy, Eq)]
@@ -490,5 +550,8 @@ pub(super) fn standard_types() -> Vec<TypeInfo> {
         TypeInfo::of::<DiagnosticArray>(),
         TypeInfo::of::<Log>(),
         TypeInfo::of::<ServiceEventInfo>(),
+        TypeInfo::of::<ParameterValue>(),
+        TypeInfo::of::<Parameter>(),
+        TypeInfo::of::<ParameterEvent>(),
     ]
 }
