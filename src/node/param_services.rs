@@ -94,31 +94,13 @@ impl ParamStore {
         d
     }
 
-    /// Sets one parameter; `Err` holds the reason sent back.
-    fn set_one(&self, name: &str, value: &ParameterValue) -> Result<(), String> {
-        if name == USE_SIM_TIME {
-            let ParameterValue::Boolean(b) = value else {
-                return Err(format!("parameter '{USE_SIM_TIME}' must be a bool"));
-            };
-            *lock(&self.use_sim_time) = *b;
-            return Ok(());
-        }
-        let mut s = write(&self.settings);
-        if s.get(name).as_ref() == Some(value) {
-            return Ok(());
-        }
-        s.apply(name, value, ParamPhase::Runtime)
-            .map_err(|e| e.to_string())
-    }
-
     /// `set_parameters`: one result per parameter, each applied on its own.
     pub fn set(&self, params: &[raw::Parameter]) -> Vec<raw::SetParametersResult> {
         let mut changed = vec![];
         let results = params
             .iter()
             .map(|p| {
-                let value = ParameterValue::from(p.value.clone());
-                let r = self.set_one(&p.name, &value);
+                let r = self.try_all(std::slice::from_ref(p));
                 if r.is_ok() {
                     changed.push(p.clone());
                 }
@@ -138,6 +120,8 @@ impl ParamStore {
         result(r)
     }
 
+    /// Applies `params` to a copy of the settings and keeps it only if all were accepted;
+    /// `Err` holds the reason sent back.
     fn try_all(&self, params: &[raw::Parameter]) -> Result<(), String> {
         let mut s = write(&self.settings);
         let mut copy = s.clone();
@@ -225,21 +209,22 @@ pub fn list<'a>(
     prefixes: &[String],
     depth: u64,
 ) -> ListParametersResult {
-    let within = |rest: &str| depth == 0 || (rest.matches('.').count() as u64) < depth;
+    // `dots`: the separators counted against `depth`.
+    let within = |dots: usize| depth == 0 || (dots as u64) < depth;
     let mut out = ListParametersResult {
         names: vec![],
         prefixes: vec![],
     };
     for name in names {
         let listed = if prefixes.is_empty() {
-            within(name)
+            within(name.matches('.').count())
         } else {
             prefixes.iter().any(|p| {
                 name == p
                     || name
                         .strip_prefix(p.as_str())
                         .and_then(|r| r.strip_prefix('.'))
-                        .is_some_and(|r| within(&format!(".{r}")))
+                        .is_some_and(|r| within(1 + r.matches('.').count()))
             })
         };
         if listed {

@@ -179,6 +179,15 @@ pub fn decode<Req: DeserializeOwned>(
     inline_reader: bool,
     prefer: Layout,
 ) -> Result<(Layout, Req), DecodeError> {
+    read_request(payload, inline_reader, prefer).map(|(layout, req, _)| (layout, req))
+}
+
+/// As [`decode`], with the header the reply must echo.
+fn read_request<Req: DeserializeOwned>(
+    payload: &[u8],
+    inline_reader: bool,
+    prefer: Layout,
+) -> Result<(Layout, Req, ReplyHeader), DecodeError> {
     let enhanced = decode_exact::<Req>(payload);
     let mut fits: Vec<(Layout, Req, ReplyHeader)> = Vec::with_capacity(3);
     let reason = match enhanced {
@@ -207,11 +216,10 @@ pub fn decode<Req: DeserializeOwned>(
             reason,
         });
     }
-    let (layout, req, _) = fits.swap_remove(pick);
-    Ok((layout, req))
+    Ok(fits.swap_remove(pick))
 }
 
-/// As [`decode`], with the header the reply must echo.
+/// The request `payload` sent as `id`, and what its reply needs.
 fn decode_call<Req: DeserializeOwned + 'static>(
     id: RmwRequestId,
     payload: &[u8],
@@ -221,19 +229,8 @@ fn decode_call<Req: DeserializeOwned + 'static>(
         .entity_id
         .entity_kind
         .is_reader();
-    let (layout, req) = decode::<Req>(payload, inline_reader, prefer)?;
-    let header = match layout {
-        Layout::Enhanced => ReplyHeader::None,
-        Layout::Cyclone => ReplyHeader::Cyclone(header_bytes::<16>(payload)),
-        Layout::Basic => ReplyHeader::Basic(header_bytes::<24>(payload)),
-    };
+    let (layout, req, header) = read_request::<Req>(payload, inline_reader, prefer)?;
     Ok((Call { id, layout, header }, req))
-}
-
-fn header_bytes<const N: usize>(payload: &[u8]) -> [u8; N] {
-    let mut h = [0u8; N];
-    h.copy_from_slice(&payload[..N]);
-    h
 }
 
 /// The reply to `call`, laid out as its request was.
