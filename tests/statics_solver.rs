@@ -135,6 +135,28 @@ fn from_a_solution_newton_alone_converges_at_once() {
     assert!(difference(&sys, &sol.state, &again.state).0 < 1e-12);
 }
 
+/// Small drag steps from an equilibrium (shortening up to 0.1 ft, paying out 0.01 ft): Newton alone (with each
+/// strand placed on its discrete catenary after every step) converges quadratically. Without
+/// the placement Newton stalls near 1e-3 of the weight on the first of these steps (0.01 ft)
+/// and the robust path takes about 40 iterations.
+#[test]
+fn small_steps_from_an_equilibrium_take_newton_alone() {
+    let sys = System::new(&reference_rig(), None);
+    let (hoist, drag) = (26.25 * FT, 14.6 * FT);
+    let from = solve_cold(&sys, &drive(hoist, drag, 0.0), &StaticOptions::default()).expect("cold");
+    for step_ft in [-0.01, -0.03, -0.1, 0.01] {
+        let d = drive(hoist, drag + step_ft * FT, 0.0);
+        let sol = solve(&sys, &d, &from.state, &StaticOptions::default()).expect("warm");
+        assert!(
+            !sol.phases.robust && sol.iterations <= 9,
+            "{step_ft} ft: {} iterations, {:?}",
+            sol.iterations,
+            sol.phases
+        );
+        assert_equilibrium(&sys, &d, &sol, &format!("{step_ft} ft"));
+    }
+}
+
 #[test]
 fn turning_the_boom_turns_the_equilibrium() {
     let sys = System::new(&reference_rig(), None);

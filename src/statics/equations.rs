@@ -10,6 +10,7 @@
 //! own CG, and the tension difference (N) across each sheave, side 0 − side 1.
 
 use super::matrix::{BlockMatrix, Layout, Sink};
+use super::strand::StrandLaw;
 use crate::model::body::{write_state, MassProps, BODY_STATES};
 use crate::model::rope::{End, LengthSource, Strand};
 use crate::model::{Drive, System, Vec3};
@@ -291,6 +292,32 @@ impl<'a> Equations<'a> {
                 }
             }
         }
+    }
+
+    /// Place every strand's beads on its discrete catenary between the strand's ends as they
+    /// stand in `cfg` (`StrandLaw::shoot`), so that every bead balances. A strand that does not
+    /// shoot (slack, or too far from its shape) keeps its beads. Returns how many were placed.
+    pub fn place_strands(&self, cfg: &mut Config) -> usize {
+        let g = self.sys.gravity;
+        let mut placed = 0;
+        for s in &self.sys.strands {
+            let ne = s.elements();
+            let le = self.strand_length(s, cfg).l0_m / ne as f64;
+            let law = StrandLaw {
+                elements: ne,
+                element_length_m: le,
+                stiffness_n_m: self.stiffness_factor * s.material.ea_static_n / le,
+                bead_weight_n: g * (s.material.mass_per_length_kg_m * le),
+            };
+            let nodes: Vec<Vec3> = self.nodes(s, cfg).iter().map(Node::position).collect();
+            let (a, b) = (nodes[0], nodes[ne]);
+            if let Some(t0) = law.shoot(&a, &b, &law.guess(&nodes)) {
+                let beads = &mut cfg.beads_m[s.bead_index..s.bead_index + s.particles];
+                law.place(&a, &t0, beads);
+                placed += 1;
+            }
+        }
+        placed
     }
 
     /// Start, beads, end of a strand.

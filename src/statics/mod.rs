@@ -7,6 +7,8 @@
 //! - `matrix`, `linear`: the Jacobian stored by its structure (per strand a block-tridiagonal
 //!   chain of beads, a dense border of body and sheave unknowns) and solved by block
 //!   elimination and a Schur complement.
+//! - `strand`: the discrete elastic catenary of one strand between its ends, by shooting; the
+//!   solver places every strand's beads on it after each step.
 //! - `certificate`: `certify`, the rest certificate of a configuration: residual within the
 //!   rest tolerance and the reduced tangent stiffness positive definite (a stable equilibrium).
 //! - `solver`: `solve` (Newton from a guess such as a settled state or a previous equilibrium,
@@ -27,6 +29,7 @@ pub mod equations;
 pub mod linear;
 pub mod matrix;
 pub mod solver;
+pub mod strand;
 
 pub use certificate::{certify, tangent, Certificate, Tangent};
 pub use equations::{Config, Equations, Residual};

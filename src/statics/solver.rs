@@ -3,17 +3,21 @@
 //! - Newton: each iteration solves `J·Δz = −r` (J = ∂r/∂z, analytic, factorised by the
 //!   structured solver of `linear`) and backtracks on the weighted residual norm (moments
 //!   divided by each body's radius). From a settled state it converges quadratically in two or
-//!   three iterations. It gives up after two iterations that do not halve the residual norm:
-//!   far from the solution the rig's stiff chains make its steps poor (a body turning by a
-//!   degree moves a chain end across the chain, and stretches a 10 cm link by its square).
+//!   three iterations. After every step each strand's beads are placed on its discrete
+//!   catenary (`Equations::place_strands`), so the step of the bodies and sheaves is Newton's on
+//!   the problem with the beads eliminated: a chain moved sideways no longer stretches its stiff
+//!   links by the square of the move. It gives up after three iterations that do not halve the
+//!   residual norm: far from the solution the bodies' own swing makes its steps poor.
 //! - The robust path, for a slack cold start or when Newton gives up:
 //!   1. minimise the potential energy (gravity + ½·c·K_s·max(0, e)²) by Levenberg–Marquardt:
 //!      the Hessian −½(J + Jᵀ) plus μ·D (D the lumped mass matrix), μ raised until the step is
-//!      positive-definite and within the caps, steps accepted when they lower the energy, μ
-//!      set from the gain ratio. An energy descent cannot run away: slack ropes fall taut and
+//!      positive-definite and within the caps, the strands placed after each step, steps
+//!      accepted when they lower the energy, μ set from the gain ratio. An energy descent cannot run away: slack ropes fall taut and
 //!      the bodies swing down to a stable pose. It runs first with every element softened
 //!      (c = `SOFT_STIFFNESS_FACTORS`, so that turning bodies do not meet 10⁷ N/m chains),
-//!      then with the model's stiffness. The sheave splits are unknowns of the energy too.
+//!      then with the model's stiffness (from where Newton gave up, the model's only: the
+//!      softened minima lie far from a near guess). The sheave splits are unknowns of the
+//!      energy too.
 //!   2. The model's sheave equation (equal tension on both sides *at* the sheave) is not the
 //!      energy's derivative (that balances the sides' *mean* tensions); the two differ by
 //!      about the rope's weight. If they differ by more than 10⁻³ of the rig weight, the split
@@ -73,7 +77,7 @@ const MIN_LINE_SEARCH: f64 = 1.0 / 1024.0;
 /// Armijo constant of Newton's line search.
 const ARMIJO: f64 = 1e-4;
 /// Newton gives up after this many iterations that do not halve the residual norm.
-const POOR_NEWTON_ITERATIONS: usize = 2;
+const POOR_NEWTON_ITERATIONS: usize = 3;
 /// Below this relative residual Newton's failure is taken as final (round-off, not distance).
 const NEAR: f64 = 1e-6;
 /// Relative residual (sheave imbalance aside) at which a softened minimisation hands over (the
@@ -238,6 +242,7 @@ fn newton(
     let w = eq.row_scale();
     let st = Structure::new(eq.sys, eq.layout);
     let mut jac = BlockMatrix::zeros(eq.layout);
+    eq.place_strands(&mut p.cfg);
     let (mut r, mut res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
     let mut m = merit(&r, &w);
     let mut poor = 0;
@@ -260,7 +265,8 @@ fn newton(
         dz *= step_cap(eq, &dz, opts);
         let mut alpha = 1.0;
         let accepted = loop {
-            let trial = eq.retract(&p.cfg, (&dz * alpha).as_slice());
+            let mut trial = eq.retract(&p.cfg, (&dz * alpha).as_slice());
+            eq.place_strands(&mut trial);
             let (rt, _) = eq.evaluate(&trial, None);
             let mt = merit(&rt, &w);
             if mt.is_finite() && mt <= (1.0 - ARMIJO * alpha) * m {
@@ -299,6 +305,7 @@ fn minimise_energy(
     let st = Structure::new(eq.sys, eq.layout);
     let mut jac = BlockMatrix::zeros(l);
     let mut mu = mu_start;
+    eq.place_strands(&mut p.cfg);
     let mut v = eq.energy(&p.cfg);
     loop {
         let (mut r, mut res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
@@ -350,7 +357,8 @@ fn minimise_energy(
                 continue;
             }
             let predicted = r.dot(&dz) - 0.5 * dz.dot(&hess.mul_vec(&dz));
-            let trial = eq.retract(&p.cfg, dz.as_slice());
+            let mut trial = eq.retract(&p.cfg, dz.as_slice());
+            eq.place_strands(&mut trial);
             let vt = eq.energy(&trial);
             let actual = v - vt;
             // Near the minimum the decrease drops below the energy's round-off: the step is
@@ -371,11 +379,17 @@ fn minimise_energy(
 
 /// The robust path from `p.cfg`: energy minimisations (softened ones first), sheave updates if
 /// needed, then Newton.
-fn robust(sys: &System, drive: &Drive, p: &mut Progress, opts: &StaticOptions) -> bool {
+fn robust(
+    sys: &System,
+    drive: &Drive,
+    p: &mut Progress,
+    opts: &StaticOptions,
+    soft: &[f64],
+) -> bool {
     p.phases.robust = true;
     let exact = Equations::new(sys, drive).holding(&p.held);
     let mut mu = MU_START;
-    for &c in &SOFT_STIFFNESS_FACTORS {
+    for &c in soft {
         let soft = Equations::new(sys, drive).holding(&p.held).softened(c);
         if !minimise_energy(&soft, p, opts, SOFT_TOLERANCE, mu) {
             return false;
@@ -480,7 +494,7 @@ fn settle_on_stops(sys: &System, drive: &Drive, p: &mut Progress, opts: &StaticO
     let eq = Equations::new(sys, drive).holding(&p.held);
     let left = opts.max_iterations.saturating_sub(p.iterations);
     let converged = newton(&eq, p, opts, left.min(opts.newton_iterations), true)
-        || (!p.spent() && robust(sys, drive, p, opts));
+        || (!p.spent() && robust(sys, drive, p, opts, &[]));
     converged && settle_on_stops(sys, drive, p, opts)
 }
 
@@ -531,7 +545,7 @@ pub fn solve(
     let mut p = Progress::new(&eq, eq.read(guess), opts);
     let mut converged = newton(&eq, &mut p, opts, opts.newton_iterations, true);
     if !converged && !p.spent() && p.best.0 > NEAR {
-        converged = robust(sys, drive, &mut p, opts);
+        converged = robust(sys, drive, &mut p, opts, &[]);
     }
     finish(sys, drive, p, opts, converged)
 }
@@ -545,6 +559,6 @@ pub fn solve_cold(
 ) -> Result<StaticSolution, StaticError> {
     let eq = Equations::new(sys, drive);
     let mut p = Progress::new(&eq, eq.read(&slack_state(sys, drive)), opts);
-    let converged = robust(sys, drive, &mut p, opts);
+    let converged = robust(sys, drive, &mut p, opts, &[]);
     finish(sys, drive, p, opts, converged)
 }
