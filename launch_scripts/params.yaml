@@ -40,9 +40,9 @@
       hoist_length: 8.001
       drag_length: 4.60248
       boom_azimuth: 0.0
-    # Settle method: dynamic (the paper's damped RK4 settle, seconds per command) or static
-    # (the static solve, then the same rest check: milliseconds).
-    engine: dynamic
+    # Settle method: static (the default: the static solve, certified at rest, milliseconds) or
+    # dynamic (the paper's damped RK4 settle, seconds per command).
+    engine: static
     # ~/settle on the wire: cyclone (rmw_cyclonedds_cpp clients) or enhanced (rmw_fastrtps).
     service_mapping: cyclone
     # Record every message received and published to a rosbag2 bag directory per run, named

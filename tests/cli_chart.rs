@@ -246,7 +246,9 @@ fn chart_agrees_with_independent_dynamic_settles() {
             .iter()
             .map(|(h, d)| {
                 s.spawn(move || {
-                    let out = run(&["settle", "--hoist", h, "--drag", d, "--json"]);
+                    let out = run(&[
+                        "settle", "--hoist", h, "--drag", d, "--method", "dynamic", "--json",
+                    ]);
                     assert!(out.status.success(), "settle {h} {d}: {:?}", out.status);
                     serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("json")
                 })

@@ -239,7 +239,9 @@ const BAD_VALUES: &[(&[&str], &str, &[&str])] = &[
 #[test]
 fn a_settle_past_its_wall_budget_stops_not_converged_over_budget() {
     let started = std::time::Instant::now();
-    let out = settle(&[&GOOD[..], &["--max-wall", "0.1", "--json"]].concat());
+    // The paper's settle (seconds) under a 0.1 s budget.
+    let dynamic = [&GOOD[..], &["--method", "dynamic"]].concat();
+    let out = settle(&[&dynamic[..], &["--max-wall", "0.1", "--json"]].concat());
     let wall = started.elapsed();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(4), "{stderr}");
@@ -261,7 +263,7 @@ fn a_settle_past_its_wall_budget_stops_not_converged_over_budget() {
     );
     assert!(wall.as_secs_f64() < 5.0, "the process took {wall:?}");
     // The same settle with the default budget converges: the budget, not the rig, stopped it.
-    let out = settle(&GOOD);
+    let out = settle(&dynamic);
     assert!(
         out.status.success(),
         "{}",

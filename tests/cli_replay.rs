@@ -23,7 +23,7 @@ use dragline::record::{
 use dragline::rig::REFERENCE_RIG_YAML;
 use dragline::settle::maneuver::paper_start;
 use dragline::settle::{
-    dynamic_relaxation, find_preset, merged_spec, Command, Equilibrium, SettleEngine,
+    dynamic_relaxation, find_preset, merged_spec, Command, Equilibrium, Method, SettleEngine,
 };
 use serde_json::Value;
 
@@ -57,7 +57,9 @@ fn settle(e: &mut Box<dyn SettleEngine>) -> Equilibrium {
 fn fixture() -> &'static Fixture {
     static F: OnceLock<Fixture> = OnceLock::new();
     F.get_or_init(|| {
-        let settings = Settings::defaults("").expect("defaults");
+        // A node run with the paper's engine (`engine:=dynamic`), which this fixture runs.
+        let mut settings = Settings::defaults("").expect("defaults");
+        settings.engine = Method::Dynamic;
         let rig = Arc::clone(&settings.rig);
         let preset = find_preset(&rig, settings.preset_name()).expect("preset");
         let mut e = dynamic_relaxation(rig, preset, &settings.initial).expect("engine");

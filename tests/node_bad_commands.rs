@@ -280,7 +280,16 @@ async fn a_settle_past_its_wall_budget_is_stopped_not_converged() {
     let _serial = serial();
     let domain = 87;
     // The paper's dynamic settle from slack takes seconds of wall time; allow it 0.3 s.
-    let node = NodeProcess::start(domain, &["--ros-args", "-p", "settle.max_wall:=0.3"]);
+    let node = NodeProcess::start(
+        domain,
+        &[
+            "--ros-args",
+            "-p",
+            "engine:=dynamic",
+            "-p",
+            "settle.max_wall:=0.3",
+        ],
+    );
     let mut peer = Peer::new(domain, "impatient");
     let state = peer.latched::<EquilibriumState>("/dragline/state");
     let s = wait_for(&state, T, |_| true)

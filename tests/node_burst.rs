@@ -60,7 +60,9 @@ async fn a_burst_of_1000_commands_ends_at_the_last_one() {
     }
     let _serial = serial();
     let domain = 46;
-    let mut node = NodeProcess::start(domain, &[]);
+    // The paper's engine: the burst lands during its seconds-long settles, which must coalesce
+    // it and stream transients meanwhile (the static engine's burst is the test below).
+    let mut node = NodeProcess::start(domain, &["--ros-args", "-p", "engine:=dynamic"]);
     let mut peer = Peer::new(domain, "burster");
     let state = peer.latched::<EquilibriumState>("/dragline/state");
     wait_for(&state, T, |s| s.report.converged)

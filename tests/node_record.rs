@@ -257,8 +257,10 @@ fn tmpdir() -> tempfile::TempDir {
         .expect("temporary directory")
 }
 
+/// The node with the paper's engine: these bags hold its settles and their `~/transient`
+/// stream (the default static engine jumps to each answer and sends none).
 fn start_node(domain: u16, extra: &[&str]) -> NodeProcess {
-    let mut args = vec!["node", "--ros-args"];
+    let mut args = vec!["node", "--ros-args", "-p", "engine:=dynamic"];
     args.extend_from_slice(extra);
     NodeProcess::start_settled(domain, &args)
 }

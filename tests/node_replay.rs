@@ -375,7 +375,18 @@ async fn a_burst_the_node_coalesced_replays_by_the_same_latest_wins_rule() {
     let domain = 75;
     let dir = tempfile::tempdir().expect("tempdir");
     let bag_param = format!("bag_directory:={}", dir.path().display());
-    let mut node = NodeProcess::start(domain, &["node", "--ros-args", "-p", &bag_param]);
+    // The paper's engine: commands arriving during its seconds-long settles coalesce.
+    let mut node = NodeProcess::start(
+        domain,
+        &[
+            "node",
+            "--ros-args",
+            "-p",
+            &bag_param,
+            "-p",
+            "engine:=dynamic",
+        ],
+    );
     let mut peer = Peer::new(domain, "replay_burster");
     let t = Duration::from_secs(60);
     let state = peer.latched::<EquilibriumState>("/dragline/state");

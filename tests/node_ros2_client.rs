@@ -79,9 +79,17 @@ async fn ros2_client_peer_commands_and_watches() {
     }
     let _serial = serial();
     let domain = 42;
+    // The paper's engine, whose settles stream ~/transient.
     let node = NodeProcess::start(
         domain,
-        &["node", "--ros-args", "-p", "transient_rate:=10.0"],
+        &[
+            "node",
+            "--ros-args",
+            "-p",
+            "engine:=dynamic",
+            "-p",
+            "transient_rate:=10.0",
+        ],
     );
     let mut peer = Peer::new(domain, "watcher");
     let state = peer.latched::<EquilibriumState>("/dragline/state");
@@ -222,7 +230,8 @@ async fn parameters_are_listed_and_set_through_the_standard_services() {
     }
     let _serial = serial();
     let domain = 43;
-    let node = NodeProcess::start(domain, &[]);
+    // The paper's engine: a settle under the paper preset runs out of budget.
+    let node = NodeProcess::start(domain, &["--ros-args", "-p", "engine:=dynamic"]);
     let mut peer = Peer::new(domain, "param_client");
     let base = "/dragline/dragline_equilibrium";
     let qos = dragline::node::interface::SERVICE_QOS.ros2_client();
@@ -629,7 +638,8 @@ async fn a_parameter_change_restarts_the_settle_in_progress() {
     }
     let _serial = serial();
     let domain = 88;
-    let node = NodeProcess::start(domain, &[]);
+    // The paper's engine: its settle lasts long enough to be interrupted.
+    let node = NodeProcess::start(domain, &["--ros-args", "-p", "engine:=dynamic"]);
     let mut peer = Peer::new(domain, "param_interrupter");
     let set = set_parameters_client(&mut peer, "/dragline/dragline_equilibrium");
     service_ready(&set, &peer, T).await;

@@ -49,7 +49,8 @@ fn sigint_while_settling_and_sigterm_at_rest() {
         return;
     }
     let _serial = serial();
-    let mut node = NodeProcess::start(47, &[]);
+    // The paper's engine, so that the startup settle is still running at the first signal.
+    let mut node = NodeProcess::start(47, &["--ros-args", "-p", "engine:=dynamic"]);
     assert!(node.wait_stdout("up on DDS domain 47", Duration::from_secs(20)));
     std::thread::sleep(Duration::from_millis(300));
     assert_eq!(

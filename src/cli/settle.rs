@@ -29,9 +29,9 @@ pub struct SettleArgs {
     /// Print stable JSON (schema `dragline-settle/1`) instead of text.
     #[arg(long)]
     pub json: bool,
-    /// `dynamic`: the paper's damped settle loop from a slack start; `static`: solve the static
-    /// equilibrium directly (Newton), then certify it at rest (balanced and stable).
-    #[arg(long, value_parser = method_parser(), default_value_t = Method::Dynamic)]
+    /// `static` (the default): solve the static equilibrium directly (Newton), then certify it
+    /// at rest (balanced and stable); `dynamic`: the paper's damped settle loop from a slack start.
+    #[arg(long, value_parser = method_parser(), default_value_t = Method::Static)]
     pub method: Method,
     /// Stop a settle that has not come to rest after this much wall time (s): reported not
     /// converged, over budget [node: settle.max_wall].

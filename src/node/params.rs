@@ -390,7 +390,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
     string!(
         "engine",
         true,
-        "settle method: `dynamic` (the paper's damped RK4 settle, seconds) or `static` (the static solve confirmed by the same rest check, milliseconds)",
+        "settle method: `static` (the default: the static solve, certified at rest, milliseconds) or `dynamic` (the paper's damped RK4 settle, seconds, with its reeling transient on ~/transient)",
         get: |s| s.engine.as_str().into(),
         set: |s, _, v| {
             s.engine = v.parse::<Method>().map_err(ParamValueError::Engine)?;
@@ -608,7 +608,7 @@ impl Settings {
             world_frame: "world".into(),
             frame_prefix: String::new(),
             initial: paper_start(),
-            engine: Method::Dynamic,
+            engine: Method::Static,
             service_mapping: ServiceMappingChoice::Cyclone,
             recording: RecordingSettings::default(),
             settle_generation: 0,

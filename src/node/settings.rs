@@ -67,7 +67,7 @@ pub struct Settings {
     pub frame_prefix: String,
     /// `initial.*`: the command the node settles at startup.
     pub initial: Command,
-    /// `engine`: the settle method (`dynamic` or `static`).
+    /// `engine`: the settle method (`static`, the default, or `dynamic`).
     pub engine: Method,
     /// `service_mapping`.
     pub service_mapping: ServiceMappingChoice,

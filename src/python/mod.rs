@@ -209,7 +209,7 @@ fn payload(rig: &RigSpec, mass: Option<f64>, cg: Option<[f64; 3]>) -> Option<Pay
 /// One command settled from a slack start, as `dragline settle --json` does: returns that
 /// document's JSON text (`status`, `message`, `equilibrium`).
 #[pyfunction]
-#[pyo3(signature = (rig, hoist, drag, azimuth = 0.0, payload_mass = None, payload_cg = None, method_name = "dynamic", preset = None, max_wall = 120.0))]
+#[pyo3(signature = (rig, hoist, drag, azimuth = 0.0, payload_mass = None, payload_cg = None, method_name = "static", preset = None, max_wall = 120.0))]
 #[allow(clippy::too_many_arguments)]
 fn settle(
     py: Python<'_>,

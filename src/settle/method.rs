@@ -10,19 +10,20 @@ use serde::{Deserialize, Serialize};
 pub enum Method {
     /// The paper's damped RK4 settle loop (docs/model.md §5-§7), from a slack start or from the
     /// previous rest: seconds of wall time per settle, a reeling transient on the way.
-    #[default]
     Dynamic,
     /// The static solve (`statics::solve`, Newton with a robust fallback, warm from the current
     /// state), then the rest certificate (`statics::certify`: the rest criterion's residual, and
     /// a positive-definite reduced stiffness, so a stable equilibrium): milliseconds per settle,
     /// no transient (the state jumps). If the solve fails or the certificate refuses, the
-    /// dynamic settle carries on from the current state.
+    /// dynamic settle carries on from the current state. The default everywhere but
+    /// `dragline maneuver` and the paper's figures.
+    #[default]
     Static,
 }
 
 /// A name that is not a settle method.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("'{value}': must be 'dynamic' or 'static'")]
+#[error("'{value}': must be 'static' or 'dynamic'")]
 pub struct UnknownMethod {
     /// The name given.
     pub value: String,
@@ -30,7 +31,7 @@ pub struct UnknownMethod {
 
 impl Method {
     /// Every method, in the order the command line lists them.
-    pub const ALL: [Method; 2] = [Method::Dynamic, Method::Static];
+    pub const ALL: [Method; 2] = [Method::Static, Method::Dynamic];
 
     /// The name: `dynamic` or `static`.
     pub fn as_str(self) -> &'static str {
@@ -72,6 +73,6 @@ mod tests {
             assert_eq!(serde_json::to_string(&m).ok(), Some(format!("\"{m}\"")));
         }
         let e = "fast".parse::<Method>().expect_err("not a method");
-        assert_eq!(e.to_string(), "'fast': must be 'dynamic' or 'static'");
+        assert_eq!(e.to_string(), "'fast': must be 'static' or 'dynamic'");
     }
 }

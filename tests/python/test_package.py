@@ -28,9 +28,16 @@ def cli(*args):
     return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=300)
 
 
+def test_the_default_method_is_static_as_on_the_command_line():
+    r = dragline.settle(8.001, 4.45)
+    ref = cli_settle(8.001, 4.45, method=None)
+    assert r.report.method == "static" and ref["equilibrium"]["report"]["method"] == "static"
+    compare(r.to_dict(), ref["equilibrium"])
+
+
 def cli_settle(hoist, drag, azimuth=0.0, mass=None, method="static", rig=None):
     a = ["settle", "--hoist", repr(hoist), "--drag", repr(drag), "--azimuth", repr(azimuth)]
-    a += ["--method", method, "--json"]
+    a += (["--method", method] if method else []) + ["--json"]
     if mass is not None:
         a += ["--payload-mass", repr(mass)]
     if rig is not None:
@@ -76,7 +83,7 @@ def test_static_settle_equals_the_command_line(hoist, drag, azimuth, mass):
 
 
 def test_dynamic_settle_equals_the_command_line():
-    r = dragline.settle(8.001, 4.45)
+    r = dragline.settle(8.001, 4.45, method="dynamic")
     ref = cli_settle(8.001, 4.45, method="dynamic")
     assert r.report.method == "dynamic" and r.report.steps > 10_000
     compare(r.to_dict(), ref["equilibrium"])
@@ -121,7 +128,7 @@ def test_payload_and_budget_errors_name_the_value_and_limit():
     assert (e.value.value, list(e.value.limit), e.value.unit) == (50.0, [0.0, 20.0], "kg")
     with pytest.raises(dragline.InputError, match=r"max_wall 0 s is outside \[0.1, 3600\] s"):
         dragline.settle(8.0, 4.4, max_wall=0.0)
-    with pytest.raises(dragline.InputError, match="'fast': must be 'dynamic' or 'static'"):
+    with pytest.raises(dragline.InputError, match="'fast': must be 'static' or 'dynamic'"):
         dragline.settle(8.0, 4.4, method="fast")
     with pytest.raises(dragline.InputError, match="no artificial-load preset named `x`"):
         dragline.settle(8.0, 4.4, preset="x")

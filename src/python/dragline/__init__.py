@@ -84,7 +84,7 @@ def settle(
     payload: PayloadLike = None,
     *,
     rig: RigLike = None,
-    method: str = "dynamic",
+    method: str = "static",
     preset: Optional[str] = None,
     max_wall: float = 120.0,
 ) -> SettleResult:
@@ -94,8 +94,8 @@ def settle(
     azimuth: boom azimuth (rad).
     payload: ``None`` (the rig's), a mass (kg) or ``{"mass_kg": kg, "cg_m": (x, y, z)}`` (m).
     rig: see :func:`load_rig`; the embedded reference rig by default.
-    method: ``"dynamic"`` (the paper's damped RK4 settle from slack, seconds) or ``"static"``
-        (a Newton solve certified at rest, milliseconds).
+    method: ``"static"`` (the default: a Newton solve certified at rest, milliseconds) or
+        ``"dynamic"`` (the paper's damped RK4 settle from slack, seconds).
     preset: the artificial-load preset (a name from the rig file, or ``"none"``).
     max_wall: wall-clock budget of the settle (s).
 

@@ -45,7 +45,7 @@ def settle(
     azimuth: float = 0.0,
     payload_mass: Optional[float] = None,
     payload_cg: Optional[Tuple[float, float, float]] = None,
-    method_name: str = "dynamic",
+    method_name: str = "static",
     preset: Optional[str] = None,
     max_wall: float = 120.0,
 ) -> str:
