@@ -20,6 +20,7 @@ use nalgebra::Matrix3;
 
 /// Crossing weight w ∈ [0, 1] from the squared speed `speed2` and the squared real
 /// acceleration `accel2` (squares, so no square root on the derivative's hot path).
+#[inline]
 fn crossing_weight(law: &LoadLaw, speed2: f64, accel2: f64) -> f64 {
     if law.crossing_rate_per_s == 0.0 {
         return 0.0;
@@ -34,26 +35,43 @@ fn crossing_weight(law: &LoadLaw, speed2: f64, accel2: f64) -> f64 {
 }
 
 /// Mass-proportional rate (1/s) at this squared speed and squared real acceleration.
+#[inline]
 fn linear_rate(law: &LoadLaw, speed2: f64, accel2: f64) -> f64 {
     law.rate_per_s + law.crossing_rate_per_s * crossing_weight(law, speed2, accel2)
 }
 
 /// Artificial force on a point mass `mass_kg` moving at `v` (N) while the real force on it is
-/// `real_n` (N), scaled by the time factor.
-pub fn force(law: &LoadLaw, f_t: f64, mass_kg: f64, v: &Vec3, real_n: &Vec3) -> Vec3 {
+/// `real_n` (N), scaled by the time factor. `inv_mass` is 1/`mass_kg` (1/kg), which the caller
+/// has at hand: this runs for every bead in every derivative, so it spends no square root or
+/// division it can avoid.
+#[inline]
+pub fn force(
+    law: &LoadLaw,
+    f_t: f64,
+    mass_kg: f64,
+    inv_mass: f64,
+    v: &Vec3,
+    real_n: &Vec3,
+) -> Vec3 {
     if f_t == 0.0 {
         return Vec3::zeros();
     }
-    let speed = v.norm();
-    if speed == 0.0 {
+    let speed2 = v.norm_squared();
+    if speed2 == 0.0 {
         return Vec3::zeros();
     }
-    let quad = (law.factor * speed * speed).clamp(law.min, law.max);
-    // The linear terms are separate from the clamp so their decay has no floor;
-    // with rates 0 (paper preset) this is exactly §6's form.
-    let accel2 = real_n.norm_squared() / (mass_kg * mass_kg);
-    let lin = linear_rate(law, speed * speed, accel2) * mass_kg * speed;
-    -f_t * (quad + lin) / speed * v
+    // |F|/V: the quadratic term's (only if it can be non-zero: it needs V itself), and the
+    // linear terms' rate·m, separate from the clamp so their decay has no floor; with rates 0
+    // (paper preset) this is exactly §6's form.
+    let quad_per_speed = if law.factor == 0.0 && law.min == 0.0 {
+        0.0
+    } else {
+        let speed = speed2.sqrt();
+        (law.factor * speed2).clamp(law.min, law.max) / speed
+    };
+    let accel2 = real_n.norm_squared() * (inv_mass * inv_mass);
+    let lin_per_speed = linear_rate(law, speed2, accel2) * mass_kg;
+    -f_t * (quad_per_speed + lin_per_speed) * v
 }
 
 /// Artificial moment on a body with inertia `inertia` turning at `omega` (body frame, N·m)
@@ -100,8 +118,14 @@ mod tests {
     fn nothing_at_rest_or_with_f_t_zero() {
         let law = crossing(50.0);
         let real = Vec3::new(0.0, 0.0, -10.0);
-        assert_eq!(force(&law, 1.0, 3.0, &Vec3::zeros(), &real), Vec3::zeros());
-        assert_eq!(force(&law, 0.0, 3.0, &Vec3::x(), &real), Vec3::zeros());
+        assert_eq!(
+            force(&law, 1.0, 3.0, 1.0 / 3.0, &Vec3::zeros(), &real),
+            Vec3::zeros()
+        );
+        assert_eq!(
+            force(&law, 0.0, 3.0, 1.0 / 3.0, &Vec3::x(), &real),
+            Vec3::zeros()
+        );
         let inertia = Matrix3::identity();
         assert_eq!(
             moment(&law, 1.0, &inertia, &Vec3::zeros(), &real),
@@ -115,7 +139,7 @@ mod tests {
     fn crossing_rate_acts_where_the_swing_should_end() {
         let law = crossing(50.0);
         let (m, v) = (3.0, Vec3::new(0.2, 0.0, 0.0));
-        let at = |accel: f64| -force(&law, 1.0, m, &v, &Vec3::new(0.0, 0.0, m * accel)).x;
+        let at = |accel: f64| -force(&law, 1.0, m, 1.0 / m, &v, &Vec3::new(0.0, 0.0, m * accel)).x;
         assert!((at(0.0) - (2.0 + 50.0) * m * 0.2).abs() < 1e-12);
         let held = at(10.0 * 0.2 / 0.5);
         assert!(
@@ -124,8 +148,8 @@ mod tests {
         );
         assert!((at(0.2 / 0.5) - (2.0 + 25.0) * m * 0.2).abs() < 1e-12);
         // Opposite to the velocity, and no crossing term when the law has none.
-        assert!(force(&law, 1.0, m, &v, &Vec3::zeros()).x < 0.0);
-        let plain = force(&crossing(0.0), 1.0, m, &v, &Vec3::zeros());
+        assert!(force(&law, 1.0, m, 1.0 / m, &v, &Vec3::zeros()).x < 0.0);
+        let plain = force(&crossing(0.0), 1.0, m, 1.0 / m, &v, &Vec3::zeros());
         assert!((plain.x + 2.0 * m * 0.2).abs() < 1e-12);
     }
 
@@ -145,7 +169,7 @@ mod tests {
     fn time_to_settle(law: &LoadLaw, omega: f64) -> f64 {
         let acc = |x: f64, v: f64| {
             let real = Vec3::new(-omega * omega * x, 0.0, 0.0);
-            (real + force(law, 1.0, 1.0, &Vec3::new(v, 0.0, 0.0), &real)).x
+            (real + force(law, 1.0, 1.0, 1.0, &Vec3::new(v, 0.0, 0.0), &real)).x
         };
         let (dt, mut x, mut v, mut last_out) = (1e-3, 1.0_f64, 0.0_f64, 0.0);
         for i in 1..=20_000 {

@@ -134,13 +134,17 @@ impl System {
         let f_t = drive.f_t;
         for (si, s) in self.strands.iter().enumerate() {
             let law = &self.artificial.strands[si];
+            // Every bead of a strand has the same mass: one division per strand.
+            let Some(&m) = sc.bead_mass.get(s.bead_index) else {
+                continue;
+            };
+            let inv_m = 1.0 / m;
             for i in 0..s.particles {
                 let o = s.bead_offset + 6 * i;
                 let v = Vec3::new(y[o + 3], y[o + 4], y[o + 5]);
-                let m = sc.bead_mass[s.bead_index + i];
                 let real = sc.bead_force[s.bead_index + i];
-                let f = real + artificial::force(law, f_t, m, &v, &real);
-                let a = f / m;
+                let f = real + artificial::force(law, f_t, m, inv_m, &v, &real);
+                let a = f * inv_m;
                 dy[o..o + 3].copy_from_slice(v.as_slice());
                 dy[o + 3..o + 6].copy_from_slice(a.as_slice());
             }
@@ -150,7 +154,9 @@ impl System {
             let props = sc.props[b];
             let law = &self.artificial.bodies[b];
             let real_f = sc.body_force[b];
-            let force = real_f + artificial::force(&law.force, f_t, props.mass_kg, &kin.v, &real_f);
+            let inv_m = 1.0 / props.mass_kg;
+            let force =
+                real_f + artificial::force(&law.force, f_t, props.mass_kg, inv_m, &kin.v, &real_f);
             let real_m = kin.rot.transpose() * sc.body_moment_w[b];
             let moment_b =
                 real_m + artificial::moment(&law.moment, f_t, &props.inertia, &kin.omega, &real_m);
@@ -173,6 +179,7 @@ impl System {
                 &self.artificial.sheaves[k],
                 f_t,
                 m,
+                1.0 / m,
                 &Vec3::new(w, 0.0, 0.0),
                 &real,
             )
