@@ -2,7 +2,7 @@
 //! body's own CG with extra point masses (rope half-elements, payload) rigidly attached.
 
 use super::Vec3;
-use nalgebra::{Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector6};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
 
 /// Number of state variables of a body: x (3), v (3), q (4: w, i, j, k), ω (3, body frame).
 pub const BODY_STATES: usize = 13;
@@ -125,22 +125,21 @@ pub fn derivative(
     let i = &props.inertia;
     let f_b = kin.rot.transpose() * force_w - m * w.cross(&w.cross(&rbar));
     let m_b = moment_b - w.cross(&(i * w));
+    // The 6×6 system [[m·I, −S], [S, I]]·(a, α) = (f, M), S = m[r̄]×, solved by its Schur
+    // complement onto α: the inertia about the composite CG, I + m[r̄]×², which is positive
+    // definite exactly when the 6×6 matrix is (m > 0). Then a = (f + S·α)/m. A 3×3 Cholesky
+    // in place of a 6×6 one: this runs for every body in every derivative. When the matrix is
+    // not positive definite (a zero or negative mass, a singular inertia), the accelerations
+    // are NaN, so the simulator's non-finite check rejects the step instead of integrating a
+    // body at rest.
     let skew = rbar.cross_matrix() * m;
-    let mut a = Matrix6::<f64>::zeros();
-    a.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * m));
-    a.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew));
-    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew);
-    a.fixed_view_mut::<3, 3>(3, 3).copy_from(i);
-    let rhs = Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z);
-    // The matrix is symmetric positive definite for positive masses and a PD inertia. When it
-    // is not (a zero or negative mass, a singular inertia), the accelerations are NaN, so the
-    // simulator's non-finite check rejects the step instead of integrating a body at rest.
-    let sol = a
-        .cholesky()
-        .map(|c| c.solve(&rhs))
-        .unwrap_or_else(|| Vector6::repeat(f64::NAN));
-    let acc_w = kin.rot * Vec3::new(sol[0], sol[1], sol[2]);
+    let about_cg = i + skew * rbar.cross_matrix();
+    let solved = (m > 0.0).then(|| about_cg.cholesky()).flatten().map(|c| {
+        let alpha = c.solve(&(m_b - skew * f_b / m));
+        ((f_b + skew * alpha) / m, alpha)
+    });
+    let (acc_b, alpha) = solved.unwrap_or_else(|| (Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)));
+    let acc_w = kin.rot * acc_b;
     out[0..3].copy_from_slice(kin.v.as_slice());
     out[3..6].copy_from_slice(acc_w.as_slice());
     // q̇ = ½ q ⊗ (0, ω), on the raw (unnormalised) quaternion of the stage.
@@ -151,14 +150,62 @@ pub fn derivative(
     out[7] = dv.x;
     out[8] = dv.y;
     out[9] = dv.z;
-    out[10] = sol[3];
-    out[11] = sol[4];
-    out[12] = sol[5];
+    out[10..13].copy_from_slice(alpha.as_slice());
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Matrix6, Vector6};
+
+    /// The 3×3 Schur-complement solve equals the dense 6×6 solve of the same equations, for a
+    /// body with an offset CG, turning, under a force and a moment.
+    #[test]
+    fn the_schur_solve_equals_the_full_six_by_six_one() {
+        let props = MassProps {
+            mass_kg: 5.5,
+            first_moment: Vec3::new(0.05, -0.01, 0.02),
+            inertia: Matrix3::new(
+                0.07, 0.004, -0.002, 0.004, 0.086, 0.001, -0.002, 0.001, 0.012,
+            ),
+        };
+        let q = UnitQuaternion::from_euler_angles(0.3, -0.8, 1.1);
+        let mut s = [0.0; BODY_STATES];
+        write_state(
+            &mut s,
+            &Vec3::new(1.0, 2.0, 3.0),
+            &Vec3::new(0.1, -0.2, 0.3),
+            &q,
+            &Vec3::new(0.5, -1.5, 0.7),
+        );
+        let kin = BodyKin::read(&s);
+        let (force_w, moment_b) = (Vec3::new(3.0, -1.0, -50.0), Vec3::new(0.2, 0.7, -0.4));
+        let mut out = [0.0; BODY_STATES];
+        derivative(&kin, &props, &force_w, &moment_b, &s[6..10], &mut out);
+        let (m, rbar, w) = (props.mass_kg, props.cg_offset(), kin.omega);
+        let f_b = kin.rot.transpose() * force_w - m * w.cross(&w.cross(&rbar));
+        let m_b = moment_b - w.cross(&(props.inertia * w));
+        let skew = rbar.cross_matrix() * m;
+        let mut a = Matrix6::<f64>::zeros();
+        a.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * m));
+        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew));
+        a.fixed_view_mut::<3, 3>(3, 0).copy_from(&skew);
+        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&props.inertia);
+        let rhs = Vector6::new(f_b.x, f_b.y, f_b.z, m_b.x, m_b.y, m_b.z);
+        let sol = a.lu().solve(&rhs).expect("regular");
+        let acc_w = kin.rot * Vec3::new(sol[0], sol[1], sol[2]);
+        for c in 0..3 {
+            assert!(
+                (out[3 + c] - acc_w[c]).abs() < 1e-12 * acc_w.norm(),
+                "{out:?} {acc_w:?}"
+            );
+            assert!(
+                (out[10 + c] - sol[3 + c]).abs() < 1e-12 * sol.norm(),
+                "{out:?} {sol:?}"
+            );
+        }
+    }
 
     fn at_rest() -> BodyKin {
         BodyKin::read(&[
