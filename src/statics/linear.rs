@@ -254,6 +254,8 @@ impl Factors<'_> {
             }
         }
         let zf = match &self.border {
+            // No bodies and no sheaves (a line between fixed points): no border to solve.
+            _ if nb == 0 => rhs,
             Border::Lu(lu) => lu.solve(&rhs)?,
             Border::Cholesky(ch) => ch.solve(&rhs),
         };
