@@ -63,7 +63,8 @@ fn main() {
     // BUCKET=rate,crossing,crossing_time overrides the bucket's translation terms.
     if let Some(b) = numbers::<f64>("BUCKET") {
         assert_eq!(b.len(), 3, "BUCKET needs three numbers");
-        let m = &mut preset.bodies[rig.bucket].force;
+        let bucket = rig.bucket.expect("BUCKET needs a rig with a bucket");
+        let m = &mut preset.bodies[bucket].force;
         m.rate_per_s = b[0];
         m.crossing_rate_per_s = b[1];
         m.crossing_time_s = b[2];

@@ -68,7 +68,7 @@ fn field_of(e: &RigError) -> Option<String> {
         | RigError::UnknownPoint { field, .. } => Some(field.clone()),
         RigError::FreeBody { body, .. } => Some(format!("bodies.{body}")),
         RigError::Io { path, .. } => Some(path.clone()),
-        RigError::Yaml { .. } | RigError::Refused { .. } => None,
+        RigError::Yaml { .. } | RigError::Refused { .. } | RigError::NoBucket { .. } => None,
     }
 }
 

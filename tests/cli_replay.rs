@@ -155,7 +155,7 @@ impl Bag {
             &publish::bucket_pose(pose, settings, stamp),
         );
         let carry = Float64 {
-            data: pose.carry_angle_rad + carry_offset_rad,
+            data: pose.carry_or_nan_rad() + carry_offset_rad,
         };
         let tc = next();
         self.put(&format!("{ns}/carry_angle"), LATCHED_QOS, tc, tc, &carry);

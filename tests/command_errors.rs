@@ -40,8 +40,14 @@ fn with(field: &str, value: f64) -> Command {
 /// Each field with its accepted range as the rig file states it.
 fn ranges(l: &Limits) -> [(&'static str, [f64; 2]); 4] {
     [
-        ("hoist_length", l.hoist_length_m),
-        ("drag_length", l.drag_length_m),
+        (
+            "hoist_length",
+            l.hoist_length_m.expect("a dragline's hoist range"),
+        ),
+        (
+            "drag_length",
+            l.drag_length_m.expect("a dragline's drag range"),
+        ),
         ("boom_azimuth", l.boom_azimuth_rad),
         ("payload_mass", [0.0, l.max_payload_kg]),
     ]

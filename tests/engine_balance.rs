@@ -201,7 +201,7 @@ fn check_balance(label: &str, sim: &Simulator, y: &[f64], eq: &Equilibrium) {
     );
 
     // The bucket as a free body.
-    let b = rig.bucket;
+    let b = rig.bucket.expect("the reference rig has a bucket");
     let bucket = &pose.bodies[b];
     let cg = v3(&bucket.cg_m);
     let g = Vec3::new(0.0, 0.0, -rig.gravity_m_s2);
@@ -254,7 +254,7 @@ fn check_balance(label: &str, sim: &Simulator, y: &[f64], eq: &Equilibrium) {
          hoist top {:.4} N vs predicted {e_top:+.2e}, /(W − fairlead) {ratio:.5}; bucket \
          ({bucket_w:.3} N) net force {e_force:.2e} W, moment {e_moment:.2e} W·r; min tension \
          {:.4} N ({}); {} s simulated; bucket weight shares {shares:?}",
-        pose.carry_angle_deg,
+        pose.carry_or_nan_deg(),
         bal.vertical_error,
         bal.horizontal_error,
         hoist.tension_max_n,
@@ -333,12 +333,15 @@ fn azimuth_turns_the_equilibrium() {
     let rz = dragline::model::system::rot_z(a);
     let rel = |x: Vec3, y: Vec3| (x - y).norm() / y.norm();
     let (p0, p1) = (&e0.pose, &e1.pose);
-    let e_cg = rel(v3(&p1.bucket.cg_m), rz * v3(&p0.bucket.cg_m));
-    let e_ref = rel(
-        v3(&p1.bucket.reference_point_m),
-        rz * v3(&p0.bucket.reference_point_m),
+    let e_cg = rel(
+        v3(&p1.bucket_or_nan().cg_m),
+        rz * v3(&p0.bucket_or_nan().cg_m),
     );
-    let e_carry = (p1.carry_angle_rad - p0.carry_angle_rad).abs();
+    let e_ref = rel(
+        v3(&p1.bucket_or_nan().reference_point_m),
+        rz * v3(&p0.bucket_or_nan().reference_point_m),
+    );
+    let e_carry = (p1.carry_or_nan_rad() - p0.carry_or_nan_rad()).abs();
     let mut e_att: f64 = 0.0;
     let mut e_bodies: f64 = 0.0;
     for (b0, b1) in p0.bodies.iter().zip(&p1.bodies) {

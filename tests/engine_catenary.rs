@@ -82,8 +82,8 @@ fn rope_rig(a: Vec3, b: Vec3, l0_m: f64, n: usize) -> RigSpec {
         }],
         default_preset: 0,
         limits: Limits {
-            hoist_length_m: [0.0, 100.0],
-            drag_length_m: [0.0, 100.0],
+            hoist_length_m: None,
+            drag_length_m: None,
             boom_azimuth_rad: [-4.0, 4.0],
             ground_z_m: -100.0,
             min_hoist_tension_fraction: 0.0,
@@ -100,7 +100,7 @@ fn rope_rig(a: Vec3, b: Vec3, l0_m: f64, n: usize) -> RigSpec {
             time_step_safety: 0.5,
         },
         payload: Payload::default(),
-        bucket: 0,
+        bucket: None,
     }
 }
 

@@ -78,9 +78,9 @@ fn settle_cold(preset: ArtificialPreset) -> (SettleReport, Pose) {
 fn differences(a: &Pose, b: &Pose) -> (f64, f64, f64) {
     let dist =
         |x: &[f64; 3], y: &[f64; 3]| (0..3).map(|k| (x[k] - y[k]).powi(2)).sum::<f64>().sqrt();
-    let dp = dist(&a.bucket.cg_m, &b.bucket.cg_m).max(dist(
-        &a.bucket.reference_point_m,
-        &b.bucket.reference_point_m,
+    let dp = dist(&a.bucket_or_nan().cg_m, &b.bucket_or_nan().cg_m).max(dist(
+        &a.bucket_or_nan().reference_point_m,
+        &b.bucket_or_nan().reference_point_m,
     ));
     let mut da: f64 = 0.0;
     for (x, y) in a.bodies.iter().zip(&b.bodies) {
@@ -137,8 +137,8 @@ fn presets_agree(names: &[&str]) {
             r.outcome,
             r.simulated_time_s,
             r.steps,
-            p.bucket.cg_m,
-            p.carry_angle_deg
+            p.bucket_or_nan().cg_m,
+            p.carry_or_nan_deg()
         );
     }
     // The independent static solution of the same command (src/statics, confirmed by the rest

@@ -66,17 +66,17 @@ fn static_path_matches_the_dynamic_settle() {
         h.converged && h.steps > 2000 && h.certificate.is_none(),
         "{h:?}"
     );
-    let hp = held.equilibrium().pose.bucket.cg_m;
+    let hp = held.equilibrium().pose.bucket_or_nan().cg_m;
     let moved = (0..3)
-        .map(|i| (hp[i] - s.pose.bucket.cg_m[i]).powi(2))
+        .map(|i| (hp[i] - s.pose.bucket_or_nan().cg_m[i]).powi(2))
         .sum::<f64>()
         .sqrt();
     assert!(moved < 1e-9, "the hold moved the bucket CG by {moved} m");
     let dx: f64 = (0..3)
-        .map(|i| (s.pose.bucket.cg_m[i] - d.pose.bucket.cg_m[i]).powi(2))
+        .map(|i| (s.pose.bucket_or_nan().cg_m[i] - d.pose.bucket_or_nan().cg_m[i]).powi(2))
         .sum::<f64>()
         .sqrt();
-    let da = (s.pose.carry_angle_deg - d.pose.carry_angle_deg).abs();
+    let da = (s.pose.carry_or_nan_deg() - d.pose.carry_or_nan_deg()).abs();
     println!(
         "static vs dynamic: bucket CG {dx:.2e} m, carry {da:.2e} deg; static iterations {:?}",
         warm.static_iterations

@@ -109,8 +109,8 @@ fn any_command_is_refused_exactly_outside_the_limits_or_settled() {
             }),
         };
         Counts::add(&n.tried);
-        let ok = in_limits(hoist, l.hoist_length_m)
-            && in_limits(drag, l.drag_length_m)
+        let ok = l.hoist_length_m.is_none_or(|r| in_limits(hoist, r))
+            && l.drag_length_m.is_none_or(|r| in_limits(drag, r))
             && in_limits(azimuth, l.boom_azimuth_rad)
             && mass.is_none_or(|m| in_limits(m, [0.0, l.max_payload_kg]) && cg_z.abs() <= 10.0);
         let checked = cmd.validate(&l);

@@ -39,7 +39,7 @@ fn dynamic_carries() -> Vec<f64> {
         .map(|&d| {
             sim.command(&cmd(d)).expect("command");
             assert!(sim.settle().converged, "dynamic settle at {d} ft");
-            sim.equilibrium().pose.carry_angle_deg
+            sim.equilibrium().pose.carry_or_nan_deg()
         })
         .collect()
 }

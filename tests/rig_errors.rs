@@ -30,6 +30,7 @@ fn variant(e: &RigError) -> &'static str {
         RigError::UnknownBody { .. } => "UnknownBody",
         RigError::UnknownPoint { .. } => "UnknownPoint",
         RigError::FreeBody { .. } => "FreeBody",
+        RigError::NoBucket { .. } => "NoBucket",
         RigError::Refused { .. } => "Refused",
     }
 }
@@ -361,7 +362,7 @@ fn the_reference_rig_parses_with_the_values_it_states() {
     assert!(close(rig.gravity_m_s2, 9.80665));
     assert_eq!(rig.bodies.len(), 4);
     assert_eq!(rig.ropes.len(), 9);
-    let bucket = &rig.bodies[rig.bucket];
+    let bucket = &rig.bodies[rig.bucket.expect("bucket")];
     assert_eq!(bucket.name, "bucket");
     assert!(
         close(bucket.mass_kg, 5.497523),
@@ -407,12 +408,12 @@ fn the_reference_rig_parses_with_the_values_it_states() {
         "the rig's one L/R asymmetry"
     );
 
-    assert_eq!(rig.limits.hoist_length_m, [7.2, 10.4]);
-    assert_eq!(rig.limits.drag_length_m, [1.2, 6.1]);
+    assert_eq!(rig.limits.hoist_length_m, Some([7.2, 10.4]));
+    assert_eq!(rig.limits.drag_length_m, Some([1.2, 6.1]));
     assert!(close(rig.limits.max_payload_kg, 20.0));
 
     let paper = rig.preset("paper").expect("the paper preset (Table 3)");
-    let b = &paper.bodies[rig.bucket];
+    let b = &paper.bodies[rig.bucket.expect("bucket")];
     assert!(
         close(b.force.max, 1374.01117),
         "bucket max_force {}",
@@ -434,7 +435,7 @@ fn the_reference_rig_parses_with_the_values_it_states() {
 /// What an accepted rig guarantees (so that a mutation the reader lets through is harmless).
 fn assert_valid(rig: &RigSpec) {
     assert!(rig.gravity_m_s2 > 0.0 && rig.gravity_m_s2.is_finite());
-    assert!(rig.bucket < rig.bodies.len());
+    assert!(rig.bucket.is_some_and(|b| b < rig.bodies.len()));
     for b in &rig.bodies {
         assert!(b.mass_kg > 0.0 && b.mass_kg.is_finite(), "{}", b.name);
         assert!(b.inertia_kg_m2.iter().all(|x| x.is_finite()), "{}", b.name);
@@ -471,11 +472,15 @@ fn assert_valid(rig: &RigSpec) {
         }
     }
     let l = &rig.limits;
-    for r in [l.hoist_length_m, l.drag_length_m, l.boom_azimuth_rad] {
+    let (hoist, drag) = (
+        l.hoist_length_m.expect("a dragline's hoist range"),
+        l.drag_length_m.expect("a dragline's drag range"),
+    );
+    for r in [hoist, drag, l.boom_azimuth_rad] {
         assert!(r[0] < r[1] && r.iter().all(|x| x.is_finite()));
     }
-    assert!(l.hoist_length_m[0] > rig.machine.hoist_reel_offset_m);
-    assert!(l.drag_length_m[0] > rig.machine.drag_reel_offset_m);
+    assert!(hoist[0] > rig.machine.hoist_reel_offset_m);
+    assert!(drag[0] > rig.machine.drag_reel_offset_m);
     assert!(rig.settle.time_step_safety > 0.0 && rig.settle.time_step_safety <= 1.0);
     assert!(rig.payload.mass_kg >= 0.0 && rig.payload.mass_kg <= l.max_payload_kg);
 }
@@ -747,7 +752,7 @@ fn refused_edit(line: &str, edited: &str, field: &str, problem: &str) {
 fn crossing_damping_and_ramp_down_shape_are_read_and_checked() {
     let rig = parse_rig(REFERENCE_RIG_YAML).expect("the reference rig parses");
     let project = rig.preset("project").expect("project preset");
-    let bucket = &project.bodies[rig.bucket];
+    let bucket = &project.bodies[rig.bucket.expect("bucket")];
     assert_eq!(
         (
             bucket.force.crossing_rate_per_s,

@@ -161,7 +161,7 @@ fn sweep(name: &str, hoist_m: f64, drags_m: &[f64]) -> Summary {
             "{at}: carry {:7.2}° settle res {:.1e} | warm {} it {:.2} ms, cold {} it {:.2} ms | \
              settle−static {:.2e} m {:.2e}° | cold−warm {:.1e} m {:.1e}° | residual {:.1e} \
              balance {:.1e}",
-            eqm.pose.carry_angle_deg,
+            eqm.pose.carry_or_nan_deg(),
             report.motion.force_residual,
             warm.iterations,
             t_warm * 1e3,

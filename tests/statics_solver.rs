@@ -188,7 +188,7 @@ fn a_payload_is_carried_by_the_machine() {
     assert_equilibrium(&sys, &d, &full, "payload");
     let g = rig.gravity_m_s2;
     assert!((full.weight_n - empty.weight_n - payload.mass_kg * g).abs() < 1e-9 * full.weight_n);
-    let bucket = |s: &StaticSolution| s.config.body_cg_m[sys.bucket];
+    let bucket = |s: &StaticSolution| s.config.body_cg_m[sys.bucket.expect("bucket")];
     println!(
         "a 4 kg payload moves the bucket CG by {:.4} m",
         (bucket(&full) - bucket(&empty)).norm()

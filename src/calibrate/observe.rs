@@ -159,8 +159,8 @@ impl Evaluator {
                 });
             }
             preds.push(Prediction {
-                cg_m: pose.bucket.cg_m,
-                carry_angle_rad: pose.carry_angle_rad,
+                cg_m: pose.bucket_or_nan().cg_m,
+                carry_angle_rad: pose.carry_or_nan_rad(),
                 slack,
             });
             states.push(sol.state);

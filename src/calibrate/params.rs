@@ -407,7 +407,7 @@ mod tests {
         let p = resolve(&rig, "bodies.bucket.points.trunnion_*.y").expect("tie");
         assert!((get(&rig, &p.target) - 0.128016).abs() < 1e-12);
         set(&mut rig, &p.target, 0.13);
-        let b = &rig.bodies[rig.bucket];
+        let b = &rig.bodies[rig.bucket.expect("the reference rig has a bucket")];
         let y: Vec<f64> = b.points.iter().take(2).map(|q| q.position_m.y).collect();
         assert_eq!(y, vec![0.13, -0.13]);
         let p = resolve(&rig, "machine.hoist_reel_offset").expect("reel");

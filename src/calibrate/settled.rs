@@ -118,8 +118,8 @@ pub fn settle_all(
                         .filter(|s| s.slack)
                         .map(|s| s.name.clone())
                         .collect(),
-                    cg_m: eq.pose.bucket.cg_m,
-                    carry_angle_deg: eq.pose.carry_angle_deg,
+                    cg_m: eq.pose.bucket_or_nan().cg_m,
+                    carry_angle_deg: eq.pose.carry_or_nan_deg(),
                 },
             ));
         }

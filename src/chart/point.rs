@@ -107,7 +107,7 @@ impl ChartPoint {
         } else {
             (Status::Converged, None)
         };
-        let b = &eq.pose.bucket;
+        let b = &eq.pose.bucket_or_nan();
         ChartPoint {
             hoist_m: eq.command.hoist_length_m,
             drag_m: eq.command.drag_length_m,
@@ -116,7 +116,7 @@ impl ChartPoint {
             message,
             bucket_cg_m: b.cg_m,
             bucket_reference_m: b.reference_point_m,
-            carry_angle_deg: eq.pose.carry_angle_deg,
+            carry_angle_deg: eq.pose.carry_or_nan_deg(),
             pitch_deg: b.attitude.pitch_rad.to_degrees(),
             roll_deg: b.attitude.roll_rad.to_degrees(),
             yaw_deg: b.attitude.yaw_rad.to_degrees(),

@@ -88,7 +88,7 @@ fn column_of(field: &'static str) -> &'static str {
 }
 
 pub fn run(a: &CalibrateArgs) -> Result<(), Failure> {
-    let (rig, _) = a.rig.load()?;
+    let (rig, _) = a.rig.load_dragline("`dragline calibrate`")?;
     let source_text = match &a.rig.rig {
         Some(p) => std::fs::read_to_string(p)
             .map_err(|e| Failure::input(format!("cannot read rig file {}: {e}", p.display())))?,

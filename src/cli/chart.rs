@@ -241,7 +241,7 @@ fn read_measured(path: Option<&Path>) -> Result<Option<Vec<MeasuredPose>>, Failu
 }
 
 pub fn run(a: &ChartArgs) -> Result<(), Failure> {
-    let (rig, preset) = a.rig.load()?;
+    let (rig, preset) = a.rig.load_dragline("`dragline chart`")?;
     let hoist = expand("hoist", &a.hoist.si)?;
     let drag = expand("drag", &a.drag.si)?;
     let n_threads = threads(a)?;

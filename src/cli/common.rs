@@ -157,6 +157,15 @@ impl RigArgs {
         Ok((rig, preset))
     }
 
+    /// [`RigArgs::load`] for a subcommand that reports the bucket (`what`, e.g. `dragline
+    /// chart`): a rig with no bodies is refused.
+    pub fn load_dragline(&self, what: &str) -> Result<(RigSpec, ArtificialPreset), Failure> {
+        let (rig, preset) = self.load()?;
+        rig.require_bucket(what)
+            .map_err(|e| Failure::input(format!("--rig {}: {}", self.source(), e.problem())))?;
+        Ok((rig, preset))
+    }
+
     /// A short name of the rig's source, for output.
     pub fn source(&self) -> String {
         match &self.rig {

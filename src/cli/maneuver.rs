@@ -52,7 +52,7 @@ fn phase_name(p: &Phase) -> &'static str {
 }
 
 pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
-    let (rig, preset) = a.rig.load()?;
+    let (rig, preset) = a.rig.load_dragline("`dragline maneuver`")?;
     checked("sample", a.sample, MANEUVER_SAMPLE)?;
     let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
     let budget = WallBudget::start(max_wall_s);
@@ -159,7 +159,7 @@ pub fn run(a: &ManeuverArgs) -> Result<(), Failure> {
     );
     println!(
         "start: drag {:.4} m (15.1 ft) settled from slack in {:.2} s simulated: carry {:.2} deg (paper about {:.0})",
-        PAPER_DRAG_M[0], first.simulated_time_s, eq0.pose.carry_angle_deg, PAPER_CARRY_DEG[0]
+        PAPER_DRAG_M[0], first.simulated_time_s, eq0.pose.carry_or_nan_deg(), PAPER_CARRY_DEG[0]
     );
     print_holds(&holds);
     Ok(())

@@ -6,19 +6,21 @@ use super::units::{angle_arg, length_arg, Typed};
 use super::Failure;
 use clap::Args;
 use dragline::answer::{self, Verdict};
+use dragline::model::{BodyPose, Pose};
 use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MAX_STEPS, MAX_WALL};
-use dragline::rig::{ArtificialPreset, RigSpec};
+use dragline::rig::{ArtificialPreset, Reel, RigSpec};
 use dragline::settle::{Command, Equilibrium, Method, Outcome};
 use serde::Serialize;
 
 #[derive(Debug, Args)]
 pub struct SettleArgs {
-    /// Commanded hoist rope length from the drum (m, or `ft` suffix).
+    /// Commanded hoist rope length from the drum (m, or `ft` suffix); required when the rig
+    /// reels a hoist rope, refused when it reels none (a line between fixed points).
     #[arg(long, value_parser = length_arg, allow_hyphen_values = true)]
-    pub hoist: Typed<f64>,
-    /// Commanded drag rope length from the drum (m, or `ft` suffix).
+    pub hoist: Option<Typed<f64>>,
+    /// Commanded drag rope length from the drum (m, or `ft` suffix); as `--hoist`.
     #[arg(long, value_parser = length_arg, allow_hyphen_values = true)]
-    pub drag: Typed<f64>,
+    pub drag: Option<Typed<f64>>,
     /// Boom azimuth (rad, or `deg` suffix).
     #[arg(long, default_value = "0", value_parser = angle_arg, allow_hyphen_values = true)]
     pub azimuth: Typed<f64>,
@@ -67,17 +69,45 @@ fn solve(
     eq
 }
 
+/// A reeled rope's commanded length (m) and its text as typed: the flag is required when the
+/// rig reels the rope, and refused when it reels none (the length would not be used, docs/rig.md);
+/// then the command carries 0 m.
+fn reel_length<'a>(
+    flag: &str,
+    given: &'a Option<Typed<f64>>,
+    rig: &RigSpec,
+    reel: Reel,
+) -> Result<(f64, &'a str), Failure> {
+    match (given, rig.reels(reel)) {
+        (Some(t), true) => Ok((t.si, &t.text)),
+        (None, false) => Ok((0.0, "")),
+        (None, true) => Err(Failure::input(format!(
+            "{flag} is required: the rig reels a {} rope (give its commanded length from the \
+             drum, m or ft)",
+            reel.word()
+        ))),
+        (Some(t), false) => Err(Failure::input(format!(
+            "{flag} {} does not apply: the rig reels no {} rope (its lines have the fixed \
+             lengths of the rig file); leave {flag} out",
+            t.text,
+            reel.word()
+        ))),
+    }
+}
+
 pub fn run(a: &SettleArgs) -> Result<(), Failure> {
     let (rig, preset) = a.rig.load()?;
+    let (hoist_m, hoist_text) = reel_length("--hoist", &a.hoist, &rig, Reel::Hoist)?;
+    let (drag_m, drag_text) = reel_length("--drag", &a.drag, &rig, Reel::Drag)?;
     let cmd = Command {
-        hoist_length_m: a.hoist.si,
-        drag_length_m: a.drag.si,
+        hoist_length_m: hoist_m,
+        drag_length_m: drag_m,
         boom_azimuth_rad: a.azimuth.si,
         payload: a.payload.payload(&rig)?,
     };
     let typed = TypedCommand {
-        hoist: &a.hoist.text,
-        drag: &a.drag.text,
+        hoist: hoist_text,
+        drag: drag_text,
         azimuth: &a.azimuth.text,
         payload: &a.payload,
     };
@@ -85,6 +115,7 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::input(typed.refused(&e)))?;
     let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
     let rig_name = rig.name.clone();
+    let reels = rig.reels(Reel::Hoist) || rig.reels(Reel::Drag);
     let eq = solve(rig, preset, &cmd, a.method, max_wall_s)?;
     let verdict = answer::verdict(&eq);
     let (message, failure) = match &verdict {
@@ -117,7 +148,7 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
         let text = serde_json::to_string_pretty(&out).map_err(|e| Failure::other(e.to_string()))?;
         println!("{text}");
     } else if failure.is_none() || status == "not_converged" {
-        print_human(&a.rig.source(), &eq);
+        print_human(&a.rig.source(), &eq, reels);
     }
     match failure {
         Some(f) => Err(f),
@@ -129,14 +160,22 @@ fn deg(r: f64) -> f64 {
     r.to_degrees()
 }
 
-/// The human-readable report.
-pub fn print_human(source: &str, eq: &Equilibrium) {
+/// The human-readable report; `reels`: the rig reels a hoist or drag rope (without, the command
+/// has only the azimuth).
+pub fn print_human(source: &str, eq: &Equilibrium, reels: bool) {
     let c = &eq.command;
     let r = &eq.report;
-    println!(
-        "dragline settle: hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad, payload {:.3} kg  [{source}, preset {}]",
-        c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad, eq.payload.mass_kg, r.preset
-    );
+    if reels {
+        println!(
+            "dragline settle: hoist {:.4} m, drag {:.4} m, azimuth {:.4} rad, payload {:.3} kg  [{source}, preset {}]",
+            c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad, eq.payload.mass_kg, r.preset
+        );
+    } else {
+        println!(
+            "dragline settle: no reeled rope (lines of fixed length), azimuth {:.4} rad  [{source}, preset {}]",
+            c.boom_azimuth_rad, r.preset
+        );
+    }
     let state = if r.converged {
         "converged (at rest, f_T = 0)"
     } else {
@@ -167,7 +206,18 @@ pub fn print_human(source: &str, eq: &Equilibrium) {
         r.motion.max_speed_m_s, r.motion.max_angular_rate_rad_s, r.motion.force_residual
     );
     let p = &eq.pose;
-    let b = &p.bucket;
+    match (&p.bucket, p.carry_angle_deg) {
+        (Some(b), Some(carry_deg)) => print_bucket(b, carry_deg),
+        _ => println!("bucket:  none (a rig with no bodies: a line between fixed points)"),
+    }
+    print_bodies_and_ropes(p);
+    if let Some(u) = &eq.unreachable {
+        println!("REFUSED: {}", u.reason);
+    }
+}
+
+/// The bucket's pose and carry angle (deg).
+fn print_bucket(b: &BodyPose, carry_deg: f64) {
     println!(
         "bucket:  CG              ({:9.5}, {:9.5}, {:9.5}) m",
         b.cg_m[0], b.cg_m[1], b.cg_m[2]
@@ -186,12 +236,20 @@ pub fn print_human(source: &str, eq: &Equilibrium) {
         deg(b.attitude.pitch_rad),
         deg(b.attitude.roll_rad),
         deg(b.attitude.yaw_rad),
-        p.carry_angle_deg
+        carry_deg
     );
-    println!(
-        "bodies:  {:<14} {:>30}  {:>26}",
-        "", "reference point (m)", "pitch/roll/yaw (deg)"
-    );
+}
+
+/// Every body, every segment's tensions, the machine points' loads and the global balance.
+fn print_bodies_and_ropes(p: &Pose) {
+    if p.bodies.is_empty() {
+        println!("bodies:  none");
+    } else {
+        println!(
+            "bodies:  {:<14} {:>30}  {:>26}",
+            "", "reference point (m)", "pitch/roll/yaw (deg)"
+        );
+    }
     for body in &p.bodies {
         let x = body.reference_point_m;
         println!(
@@ -232,7 +290,4 @@ pub fn print_human(source: &str, eq: &Equilibrium) {
         "balance: weight {:.4} N; vertical pull - weight = {:.2e} of weight, horizontal pull = {:.2e} of weight",
         p.balance.total_weight_n, p.balance.vertical_error, p.balance.horizontal_error
     );
-    if let Some(u) = &eq.unreachable {
-        println!("REFUSED: {}", u.reason);
-    }
 }

@@ -76,10 +76,13 @@ pub struct Balance {
 /// The configuration of the rig at one state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Pose {
-    pub bucket: BodyPose,
-    /// Carry angle: angle of the bucket x axis above the horizontal, lip up positive (rad).
-    pub carry_angle_rad: f64,
-    pub carry_angle_deg: f64,
+    /// The bucket's pose; `None` on a rig with no bodies (a line between fixed points).
+    pub bucket: Option<BodyPose>,
+    /// Carry angle: angle of the bucket x axis above the horizontal, lip up positive (rad);
+    /// `None` without a bucket.
+    pub carry_angle_rad: Option<f64>,
+    /// The carry angle in degrees.
+    pub carry_angle_deg: Option<f64>,
     pub bodies: Vec<BodyPose>,
     pub segments: Vec<SegmentLoads>,
     pub machine: Vec<MachineLoad>,
@@ -110,6 +113,43 @@ pub fn carry_angle(r: &Matrix3<f64>) -> f64 {
     r[(2, 0)].clamp(-1.0, 1.0).asin()
 }
 
+impl BodyPose {
+    /// A pose of nothing, every number NaN: what a caller that needs a bucket pose reports on a
+    /// rig with none (such callers refuse those rigs first, `RigSpec::require_bucket`).
+    pub fn nan(name: &str) -> BodyPose {
+        BodyPose {
+            name: name.to_string(),
+            reference_point_m: [f64::NAN; 3],
+            cg_m: [f64::NAN; 3],
+            quaternion_wxyz: [f64::NAN; 4],
+            attitude: Attitude {
+                pitch_rad: f64::NAN,
+                roll_rad: f64::NAN,
+                yaw_rad: f64::NAN,
+            },
+        }
+    }
+}
+
+impl Pose {
+    /// The bucket's pose, or [`BodyPose::nan`] on a rig with no bucket.
+    pub fn bucket_or_nan(&self) -> BodyPose {
+        self.bucket
+            .clone()
+            .unwrap_or_else(|| BodyPose::nan("bucket"))
+    }
+
+    /// The carry angle (rad), NaN on a rig with no bucket.
+    pub fn carry_or_nan_rad(&self) -> f64 {
+        self.carry_angle_rad.unwrap_or(f64::NAN)
+    }
+
+    /// The carry angle (deg), NaN on a rig with no bucket.
+    pub fn carry_or_nan_deg(&self) -> f64 {
+        self.carry_angle_deg.unwrap_or(f64::NAN)
+    }
+}
+
 impl System {
     /// Pose of body `b` in state `y`.
     pub fn body_pose(&self, y: &[f64], b: usize, azimuth: f64) -> BodyPose {
@@ -138,9 +178,8 @@ impl System {
         let bodies: Vec<BodyPose> = (0..self.bodies.len())
             .map(|b| self.body_pose(y, b, drive.azimuth_rad))
             .collect();
-        let bucket = bodies[self.bucket].clone();
-        let rb = sc.kin[self.bucket].rot;
-        let carry = carry_angle(&rb);
+        let bucket = self.bucket.map(|b| bodies[b].clone());
+        let carry = self.bucket.map(|b| carry_angle(&sc.kin[b].rot));
         let g = self.gravity.norm();
         let segments = self
             .segments
@@ -206,7 +245,7 @@ impl System {
         Pose {
             bucket,
             carry_angle_rad: carry,
-            carry_angle_deg: carry.to_degrees(),
+            carry_angle_deg: carry.map(f64::to_degrees),
             bodies,
             segments,
             machine,

@@ -402,7 +402,7 @@ impl Outputs {
             .await;
         self.carry_angle
             .publish(Float64 {
-                data: pose.carry_angle_rad,
+                data: pose.carry_or_nan_rad(),
             })
             .await;
         for (name, value) in publish::tensions(pose) {
@@ -430,7 +430,7 @@ impl Outputs {
                 ("hoist_length_m", format!("{}", c.hoist_length_m)),
                 ("drag_length_m", format!("{}", c.drag_length_m)),
                 ("boom_azimuth_rad", format!("{}", c.boom_azimuth_rad)),
-                ("carry_angle_rad", format!("{}", pose.carry_angle_rad)),
+                ("carry_angle_rad", format!("{}", pose.carry_or_nan_rad())),
                 ("simulated_time_s", format!("{}", r.simulated_time_s)),
                 ("wall_time_s", format!("{}", r.wall_time_s)),
                 ("steps", r.steps.to_string()),
@@ -439,6 +439,7 @@ impl Outputs {
         );
         self.send_diagnostics().await;
         let latency = target.accepted_at.elapsed().as_secs_f64();
+        let bucket = pose.bucket_or_nan();
         self.rosout
             .log(
                 Log::INFO,
@@ -447,10 +448,10 @@ impl Outputs {
                     c.hoist_length_m,
                     c.drag_length_m,
                     c.boom_azimuth_rad,
-                    pose.carry_angle_deg,
-                    pose.bucket.reference_point_m[0],
-                    pose.bucket.reference_point_m[1],
-                    pose.bucket.reference_point_m[2],
+                    pose.carry_or_nan_deg(),
+                    bucket.reference_point_m[0],
+                    bucket.reference_point_m[1],
+                    bucket.reference_point_m[2],
                     r.simulated_time_s,
                     r.wall_time_s,
                     latency

@@ -691,13 +691,15 @@ fn check_frame_id(name: &'static str, v: &str, may_be_empty: bool) -> Result<(),
     Ok(())
 }
 
-/// Loads a rig file (empty: the embedded reference rig).
+/// Loads a rig file (empty: the embedded reference rig). The node publishes the bucket's pose,
+/// so a rig with no bodies is refused.
 pub fn load_rig(rig_file: &str) -> Result<Arc<RigSpec>, RigError> {
     if rig_file.is_empty() {
-        Ok(Arc::new(reference_rig()))
-    } else {
-        load_rig_file(Path::new(rig_file)).map(Arc::new)
+        return Ok(Arc::new(reference_rig()));
     }
+    let rig = load_rig_file(Path::new(rig_file))?;
+    rig.require_bucket("the node")?;
+    Ok(Arc::new(rig))
 }
 
 /// The startup settings: defaults for `rig_file` (from `--rig`, or the embedded rig), then the

@@ -100,7 +100,8 @@ pub fn state(
     settings: &Settings,
     stamp: Time,
 ) -> EquilibriumState {
-    let a = &pose.bucket.attitude;
+    let bucket = pose.bucket_or_nan();
+    let a = &bucket.attitude;
     EquilibriumState {
         header: header(&settings.world_frame, stamp),
         command: CommandMsg {
@@ -109,12 +110,12 @@ pub fn state(
             drag_length: command.drag_length_m,
             boom_azimuth: command.boom_azimuth_rad,
         },
-        bucket_pose: body_pose(&pose.bucket),
-        bucket_cg: point(&pose.bucket.cg_m),
+        bucket_pose: body_pose(&bucket),
+        bucket_cg: point(&bucket.cg_m),
         pitch: a.pitch_rad,
         roll: a.roll_rad,
         yaw: a.yaw_rad,
-        carry_angle: pose.carry_angle_rad,
+        carry_angle: pose.carry_or_nan_rad(),
         bodies: pose
             .bodies
             .iter()
@@ -142,7 +143,7 @@ pub fn state(
 pub fn bucket_pose(pose: &ModelPose, settings: &Settings, stamp: Time) -> PoseStamped {
     PoseStamped {
         header: header(&settings.world_frame, stamp),
-        pose: body_pose(&pose.bucket),
+        pose: body_pose(&pose.bucket_or_nan()),
     }
 }
 

@@ -166,7 +166,8 @@ impl SettleService {
                 true,
                 format!(
                     "carry angle {:.2} deg; {}",
-                    eq.pose.carry_angle_deg, state.report.message
+                    eq.pose.carry_or_nan_deg(),
+                    state.report.message
                 ),
             ),
         };

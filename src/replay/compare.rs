@@ -154,7 +154,7 @@ pub fn compare(recorded: &RecordedValues, replayed: &Pose, tol: &Tolerances) -> 
         max_tension_rel: 0.0,
         missing_segments: Vec::new(),
     };
-    let here = replayed.bucket.reference_point_m;
+    let here = replayed.bucket_or_nan().reference_point_m;
     for (quantity, p) in [
         ("state.bucket_pose.position", recorded.state_position_m),
         ("bucket_pose.position", recorded.pose_position_m),
@@ -178,12 +178,12 @@ pub fn compare(recorded: &RecordedValues, replayed: &Pose, tol: &Tolerances) -> 
         ("carry_angle", recorded.topic_carry_angle_rad),
     ] {
         if let Some(a) = a {
-            let d = (a - replayed.carry_angle_rad).abs().to_degrees();
+            let d = (a - replayed.carry_or_nan_rad()).abs().to_degrees();
             out.max_carry_angle_deg = nan_max(out.max_carry_angle_deg, d);
             out.checks.push(Check {
                 quantity: quantity.into(),
                 recorded: vec![a.to_degrees()],
-                replayed: vec![replayed.carry_angle_rad.to_degrees()],
+                replayed: vec![replayed.carry_or_nan_deg()],
                 deviation: d,
                 tolerance: tol.carry_angle_rad.to_degrees(),
                 unit: "deg",
@@ -262,10 +262,10 @@ mod tests {
 
     fn recorded_from(p: &Pose) -> RecordedValues {
         RecordedValues {
-            state_position_m: Some(p.bucket.reference_point_m),
-            pose_position_m: Some(p.bucket.reference_point_m),
-            state_carry_angle_rad: Some(p.carry_angle_rad),
-            topic_carry_angle_rad: Some(p.carry_angle_rad),
+            state_position_m: Some(p.bucket_or_nan().reference_point_m),
+            pose_position_m: Some(p.bucket_or_nan().reference_point_m),
+            state_carry_angle_rad: p.carry_angle_rad,
+            topic_carry_angle_rad: p.carry_angle_rad,
             state_segments: p
                 .segments
                 .iter()
@@ -302,7 +302,7 @@ mod tests {
         let base = recorded_from(&p);
 
         let mut r = base.clone();
-        let mut q = p.bucket.reference_point_m;
+        let mut q = p.bucket_or_nan().reference_point_m;
         q[0] += 1.01 * tol.position_m;
         r.pose_position_m = Some(q);
         let c = compare(&r, &p, &tol);
@@ -310,9 +310,9 @@ mod tests {
         assert_eq!(bad, ["bucket_pose.position"]);
 
         let mut r = base.clone();
-        r.topic_carry_angle_rad = Some(p.carry_angle_rad + 0.99 * tol.carry_angle_rad);
+        r.topic_carry_angle_rad = Some(p.carry_or_nan_rad() + 0.99 * tol.carry_angle_rad);
         assert!(compare(&r, &p, &tol).matches());
-        r.topic_carry_angle_rad = Some(p.carry_angle_rad + 1.01 * tol.carry_angle_rad);
+        r.topic_carry_angle_rad = Some(p.carry_or_nan_rad() + 1.01 * tol.carry_angle_rad);
         let c = compare(&r, &p, &tol);
         assert_eq!(
             c.failures()

@@ -88,7 +88,9 @@ impl Setup {
         ) {
             (Some((rig, source)), _) => (Arc::clone(rig), source.clone()),
             (None, Some(yaml)) => {
-                let rig = parse_rig(yaml).map_err(|e| SetupError::Rig(e.to_string()))?;
+                let rig = parse_rig(yaml)
+                    .and_then(|rig| rig.require_bucket("a replay").map(|_| rig))
+                    .map_err(|e| SetupError::Rig(e.to_string()))?;
                 let name = first
                     .and_then(|m| m.entries.get("rig_file"))
                     .filter(|f| !f.is_empty())

@@ -46,6 +46,11 @@ pub enum RigError {
         body: String,
         why: String,
     },
+    /// A rig with no bodies (a line between fixed points) given to something that reports the
+    /// bucket.
+    NoBucket {
+        needed_by: String,
+    },
     /// Refused before parsing: too large, or nested too deep (`crate::bounded`).
     Refused {
         reason: String,
@@ -86,6 +91,10 @@ impl RigError {
                 "`{field}` names point `{point}` of `{owner}`, which has no such point (known: {known})"
             ),
             RigError::FreeBody { body, why } => format!("`bodies.{body}` is free: {why}"),
+            RigError::NoBucket { needed_by } => format!(
+                "has no bodies, so no bucket: {needed_by} needs one (a line between fixed points \
+                 is settled by `dragline settle`)"
+            ),
             RigError::Refused { reason } => format!("refused: {reason}"),
         }
     }

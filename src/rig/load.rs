@@ -128,16 +128,22 @@ pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
         None => "unnamed rig".to_string(),
     };
     let gravity_m_s2 = root.req("gravity")?.node().within(&ranges::GRAVITY)?;
-    let machine = parse_machine(&root.req("machine")?)?;
-    let bodies = parse_bodies(&root.req("bodies")?)?;
-    let ropes = parse_ropes(&root.req("ropes")?, &machine, &bodies)?;
-    let bucket = bodies
-        .iter()
-        .position(|b| b.name == "bucket")
-        .ok_or_else(|| RigError::Missing {
-            field: "bodies.bucket".into(),
-        })?;
-    check_reels(&ropes)?;
+    let machine_child = root.req("machine")?;
+    let bodies = match root.opt("bodies")? {
+        Some(c) => parse_bodies(&c)?,
+        None => Vec::new(),
+    };
+    // A rig with bodies is a dragline; one without is a line between fixed points (docs/rig.md).
+    let dragline = !bodies.is_empty();
+    let machine = parse_machine(&machine_child, dragline)?;
+    let ropes_child = root.req("ropes")?;
+    let ropes = parse_ropes(&ropes_child, &machine, &bodies)?;
+    let bucket = find_bucket(&bodies)?;
+    if dragline {
+        check_reels(&ropes)?;
+    } else {
+        check_line_rig(&ropes_child.path, &ropes)?;
+    }
     check_topology(&bodies, &ropes)?;
     let presets = parse_presets(&root, &bodies, &ropes)?;
     let default_preset = match root.opt("default_artificial_loads")? {
@@ -162,7 +168,11 @@ pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
                 .into(),
         });
     }
-    let limits = parse_limits(&root.req("limits")?, &machine)?;
+    let limits = if dragline {
+        parse_limits(&root.req("limits")?, &machine)?
+    } else {
+        parse_line_limits(root.opt("limits")?)?
+    };
     let settle = parse_settle(root.opt("settle")?)?;
     let payload = match root.opt("payload")? {
         Some(c) => parse_payload(&c.node(), &limits)?,
@@ -214,7 +224,10 @@ fn check_units(root: &Node) -> Result<(), RigError> {
     Ok(())
 }
 
-fn parse_machine(m: &Child) -> Result<MachineSpec, RigError> {
+/// The machine's fixed points (any names) and reel offsets. A dragline (`dragline`: the rig has
+/// bodies) needs `boom_point`, `fairlead` and both offsets; a line between fixed points reels
+/// nothing, so its offsets default to 0 m.
+fn parse_machine(m: &Child, dragline: bool) -> Result<MachineSpec, RigError> {
     let node = m.node();
     let mut points = Vec::new();
     let mut hoist = None;
@@ -229,21 +242,25 @@ fn parse_machine(m: &Child) -> Result<MachineSpec, RigError> {
             }),
         }
     }
-    for needed in ["boom_point", "fairlead"] {
-        if !points.iter().any(|p| p.name == needed) {
-            return Err(RigError::Missing {
-                field: join(&m.path, needed),
-            });
+    let missing = |key: &str| RigError::Missing {
+        field: join(&m.path, key),
+    };
+    if dragline {
+        for needed in ["boom_point", "fairlead"] {
+            if !points.iter().any(|p| p.name == needed) {
+                return Err(missing(needed));
+            }
         }
     }
+    let offset = |v: Option<f64>, key: &str| match v {
+        Some(v) => Ok(v),
+        None if !dragline => Ok(0.0),
+        None => Err(missing(key)),
+    };
     Ok(MachineSpec {
         points,
-        hoist_reel_offset_m: hoist.ok_or_else(|| RigError::Missing {
-            field: join(&m.path, "hoist_reel_offset"),
-        })?,
-        drag_reel_offset_m: drag.ok_or_else(|| RigError::Missing {
-            field: join(&m.path, "drag_reel_offset"),
-        })?,
+        hoist_reel_offset_m: offset(hoist, "hoist_reel_offset")?,
+        drag_reel_offset_m: offset(drag, "drag_reel_offset")?,
     })
 }
 
@@ -307,13 +324,20 @@ fn parse_bodies(b: &Child) -> Result<Vec<BodySpec>, RigError> {
             points,
         });
     }
-    if out.is_empty() {
-        return Err(RigError::Invalid {
-            field: b.path.clone(),
-            problem: "defines no body".into(),
-        });
-    }
     Ok(out)
+}
+
+/// The bucket's index: every rig with bodies has one; a rig with none has no bucket.
+fn find_bucket(bodies: &[BodySpec]) -> Result<Option<usize>, RigError> {
+    if bodies.is_empty() {
+        return Ok(None);
+    }
+    match bodies.iter().position(|b| b.name == "bucket") {
+        Some(b) => Ok(Some(b)),
+        None => Err(RigError::Missing {
+            field: "bodies.bucket".into(),
+        }),
+    }
 }
 
 /// Resolve `owner.point` to an anchor.
@@ -502,8 +526,10 @@ fn parse_ropes(
     Ok(out)
 }
 
+/// A dragline reels exactly one hoist and one drag rope.
 fn check_reels(ropes: &[RopeSpec]) -> Result<(), RigError> {
-    for (reel, word) in [(Reel::Hoist, "hoist"), (Reel::Drag, "drag")] {
+    for reel in [Reel::Hoist, Reel::Drag] {
+        let word = reel.word();
         let count = ropes
             .iter()
             .filter(|r| r.length == RopeLength::Reeled { reel })
@@ -518,6 +544,31 @@ fn check_reels(ropes: &[RopeSpec]) -> Result<(), RigError> {
         }
     }
     Ok(())
+}
+
+/// A rig with no bodies: at least one rope, every one of fixed length (nothing is reeled, so
+/// the commanded hoist and drag lengths do not apply to it).
+fn check_line_rig(path: &str, ropes: &[RopeSpec]) -> Result<(), RigError> {
+    if ropes.is_empty() {
+        return Err(RigError::Invalid {
+            field: path.into(),
+            problem: "defines no rope: a rig with no bodies is one or more lines between \
+                      machine points"
+                .into(),
+        });
+    }
+    match ropes
+        .iter()
+        .find(|r| matches!(r.length, RopeLength::Reeled { .. }))
+    {
+        Some(r) => Err(RigError::Invalid {
+            field: join(&join(path, &r.name), "length"),
+            problem: "is reeled, but a rig with no bodies reels nothing (a line between fixed \
+                      points): give its unstretched length in m"
+                .into(),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Every body must hang from the machine through ropes: no body (or group) may be free.
@@ -747,14 +798,10 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
             ),
         });
     }
-    let az = match n.opt("boom_azimuth")? {
-        Some(c) => c.node().range(&ranges::AZIMUTH_LIMIT)?,
-        None => [-std::f64::consts::PI, std::f64::consts::PI],
-    };
     Ok(Limits {
-        hoist_length_m: hoist,
-        drag_length_m: drag,
-        boom_azimuth_rad: az,
+        hoist_length_m: Some(hoist),
+        drag_length_m: Some(drag),
+        boom_azimuth_rad: azimuth_limit(&n)?,
         ground_z_m: n.opt_within("ground_z", 0.0, &ranges::COORDINATE)?,
         min_hoist_tension_fraction: n.opt_within(
             "min_hoist_tension_fraction",
@@ -762,6 +809,47 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
             &ranges::FRACTION,
         )?,
         max_payload_kg: n.opt_within("max_payload", 0.0, &ranges::PAYLOAD_MASS)?,
+    })
+}
+
+/// The boom azimuth range when the file gives none (rad).
+const FULL_TURN_RAD: [f64; 2] = [-std::f64::consts::PI, std::f64::consts::PI];
+
+/// `limits.boom_azimuth` (rad), a full turn either way of zero if absent.
+fn azimuth_limit(n: &Node) -> Result<[f64; 2], RigError> {
+    match n.opt("boom_azimuth")? {
+        Some(c) => c.node().range(&ranges::AZIMUTH_LIMIT),
+        None => Ok(FULL_TURN_RAD),
+    }
+}
+
+/// The limits of a line between fixed points (optional): only the boom azimuth applies, since
+/// nothing is reeled and there is no bucket to keep above the ground or to carry a payload.
+fn parse_line_limits(l: Option<Child>) -> Result<Limits, RigError> {
+    let boom_azimuth_rad = match &l {
+        Some(c) => {
+            let n = c.node();
+            for (key, _) in n.entries()? {
+                if key != "boom_azimuth" {
+                    return Err(RigError::Invalid {
+                        field: join(&c.path, &key),
+                        problem: "does not apply to a rig with no bodies (nothing is reeled, \
+                                  there is no bucket): only `boom_azimuth` may be given"
+                            .into(),
+                    });
+                }
+            }
+            azimuth_limit(&n)?
+        }
+        None => FULL_TURN_RAD,
+    };
+    Ok(Limits {
+        hoist_length_m: None,
+        drag_length_m: None,
+        boom_azimuth_rad,
+        ground_z_m: ranges::COORDINATE.lo,
+        min_hoist_tension_fraction: 0.0,
+        max_payload_kg: 0.0,
     })
 }
 
@@ -817,4 +905,79 @@ pub fn parse_payload(n: &Node, limits: &Limits) -> Result<Payload, RigError> {
         mass_kg,
         cg_m: n.req("cg")?.node().point()?,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LINE: &str = include_str!("../../config/hanging-line.yaml");
+
+    fn refused(text: &str) -> RigError {
+        match parse_rig(text) {
+            Ok(rig) => panic!("accepted: {}", rig.name),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn a_rig_with_no_bodies_is_a_line_between_fixed_points() {
+        let rig = parse_rig(LINE).expect("the shipped hanging line loads");
+        assert!(rig.bodies.is_empty());
+        assert_eq!(rig.bucket, None);
+        assert_eq!(
+            (rig.limits.hoist_length_m, rig.limits.drag_length_m),
+            (None, None)
+        );
+        assert!(!rig.reels(Reel::Hoist) && !rig.reels(Reel::Drag));
+        let names: Vec<&str> = rig.machine.points.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["end_a", "end_b"]);
+        let line = &rig.ropes[0];
+        assert_eq!(line.length, RopeLength::Fixed { length_m: 3.5 });
+        assert_eq!(
+            (line.from.clone(), line.to.clone()),
+            (Anchor::Machine { point: 0 }, Anchor::Machine { point: 1 })
+        );
+        assert_eq!((line.particles, line.ea_static_n), (20, 89000.0));
+        // An empty `bodies` mapping says the same as none.
+        let empty = LINE.replace("\nropes:", "\nbodies: {}\nropes:");
+        assert_eq!(parse_rig(&empty).expect("bodies: {}").bucket, None);
+    }
+
+    #[test]
+    fn a_rig_with_bodies_still_needs_a_bucket() {
+        let text = include_str!("../../tests/data/bad-rigs/bucket-missing.yaml");
+        assert_eq!(
+            refused(text),
+            RigError::Missing {
+                field: "bodies.bucket".into()
+            }
+        );
+        // And a dragline still needs its machine points and reels.
+        let no_fairlead = REFERENCE_RIG_YAML.replace("  fairlead:", "  fair_lead:");
+        let e = refused(&no_fairlead).to_string();
+        assert!(e.contains("missing key `machine.fairlead`"), "{e}");
+    }
+
+    #[test]
+    fn a_line_rig_reels_nothing_and_has_no_bucket_limits() {
+        let reeled = LINE.replace("length: 3.5 ", "length: {reeled: hoist} ");
+        let e = refused(&reeled).to_string();
+        assert!(
+            e.contains("`ropes.line.length` is reeled") && e.contains("unstretched length"),
+            "{e}"
+        );
+        let limits = format!("{LINE}limits:\n  hoist_length: [1.0, 2.0]\n");
+        let e = refused(&limits).to_string();
+        assert!(
+            e.contains("`limits.hoist_length` does not apply") && e.contains("boom_azimuth"),
+            "{e}"
+        );
+        let azimuth = format!("{LINE}limits:\n  boom_azimuth: [-1.0, 1.0]\n");
+        let rig = parse_rig(&azimuth).expect("an azimuth range applies");
+        assert_eq!(rig.limits.boom_azimuth_rad, [-1.0, 1.0]);
+        let ropeless = LINE.replace("\nropes:\n  line:", "\nropes: {}\nunused:\n  line:");
+        let e = refused(&ropeless).to_string();
+        assert!(e.contains("`ropes` defines no rope"), "{e}");
+    }
 }

@@ -20,6 +20,16 @@ pub enum Reel {
     Drag,
 }
 
+impl Reel {
+    /// `hoist` or `drag`, as a rig file's `length: {reeled: ...}` names it.
+    pub fn word(self) -> &'static str {
+        match self {
+            Reel::Hoist => "hoist",
+            Reel::Drag => "drag",
+        }
+    }
+}
+
 /// Where a rope end is attached.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -220,10 +230,11 @@ impl MemberLoads {
 /// What the rig can reach: commands outside these are refused before any settle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Limits {
-    /// Commanded hoist length range (m); the maximum is what the drum holds.
-    pub hoist_length_m: [f64; 2],
-    /// Commanded drag length range (m).
-    pub drag_length_m: [f64; 2],
+    /// Commanded hoist length range (m); the maximum is what the drum holds. `None` on a rig
+    /// that reels no hoist rope (a line between fixed points): its commanded length is unused.
+    pub hoist_length_m: Option<[f64; 2]>,
+    /// Commanded drag length range (m); `None` as for the hoist.
+    pub drag_length_m: Option<[f64; 2]>,
     /// Boom azimuth range (rad).
     pub boom_azimuth_rad: [f64; 2],
     /// Height of the ground (world z, m): no bucket point may settle below it.
@@ -315,14 +326,30 @@ pub struct RigSpec {
     pub limits: Limits,
     pub settle: SettleSpec,
     pub payload: Payload,
-    /// Index of the bucket among `bodies`.
-    pub bucket: usize,
+    /// Index of the bucket among `bodies`; `None` on a rig with no bodies (a line between
+    /// fixed machine points, docs/rig.md).
+    pub bucket: Option<usize>,
 }
 
 impl RigSpec {
     /// Index of a body by name.
     pub fn body_index(&self, name: &str) -> Option<usize> {
         self.bodies.iter().position(|b| b.name == name)
+    }
+
+    /// The bucket's index, or why `what` (a command such as `dragline chart`) cannot use this
+    /// rig: it has no bodies, so there is no bucket pose to report.
+    pub fn require_bucket(&self, what: &str) -> Result<usize, super::RigError> {
+        self.bucket.ok_or_else(|| super::RigError::NoBucket {
+            needed_by: what.to_string(),
+        })
+    }
+
+    /// Whether some rope is reeled on `reel` (its length follows the commanded one).
+    pub fn reels(&self, reel: Reel) -> bool {
+        self.ropes
+            .iter()
+            .any(|r| r.length == RopeLength::Reeled { reel })
     }
 
     /// Index of a rope by name.

@@ -5,11 +5,12 @@
 use super::schedule::{Command, CommandError};
 use crate::rig::Limits;
 
-/// The range the rig accepts for a command field, with its unit (`None` for other fields).
+/// The range the rig accepts for a command field, with its unit (`None` for other fields and
+/// for a length the rig does not reel).
 pub fn limit_text(field: &str, limits: &Limits) -> Option<String> {
     let (r, unit) = match field {
-        "hoist_length" => (limits.hoist_length_m, "m"),
-        "drag_length" => (limits.drag_length_m, "m"),
+        "hoist_length" => (limits.hoist_length_m?, "m"),
+        "drag_length" => (limits.drag_length_m?, "m"),
         "boom_azimuth" => (limits.boom_azimuth_rad, "rad"),
         _ => return None,
     };

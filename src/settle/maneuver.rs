@@ -74,11 +74,11 @@ impl HoldResult {
     pub fn of(eq: &Equilibrium, drag_m: f64, time_to_rest_s: Option<f64>) -> HoldResult {
         HoldResult {
             drag_m,
-            carry_deg: eq.pose.carry_angle_deg,
-            bucket_cg_m: eq.pose.bucket.cg_m,
+            carry_deg: eq.pose.carry_or_nan_deg(),
+            bucket_cg_m: eq.pose.bucket_or_nan().cg_m,
             time_to_rest_s,
             at_rest_at_end: eq.report.converged,
-            max_lateral_m: eq.pose.bucket.cg_m[1].abs(),
+            max_lateral_m: eq.pose.bucket_or_nan().cg_m[1].abs(),
             min_tension_n: eq
                 .pose
                 .segments

@@ -172,15 +172,16 @@ fn check(
 }
 
 impl Command {
-    /// Check every field against the rig's limits.
+    /// Check every field against the rig's limits (a length the rig does not reel is not
+    /// checked: it is not used).
     pub fn validate(&self, limits: &Limits) -> Result<(), CommandError> {
-        check(
-            "hoist_length",
-            self.hoist_length_m,
-            limits.hoist_length_m,
-            "m",
-        )?;
-        check("drag_length", self.drag_length_m, limits.drag_length_m, "m")?;
+        // A rig that reels no such rope (a line between fixed points) does not use the length.
+        if let Some(range) = limits.hoist_length_m {
+            check("hoist_length", self.hoist_length_m, range, "m")?;
+        }
+        if let Some(range) = limits.drag_length_m {
+            check("drag_length", self.drag_length_m, range, "m")?;
+        }
         check(
             "boom_azimuth",
             self.boom_azimuth_rad,

@@ -113,7 +113,8 @@ pub struct Transient {
     pub hoist_length_m: f64,
     pub drag_length_m: f64,
     pub boom_azimuth_rad: f64,
-    /// Bucket CG and reference point (world, m).
+    /// Bucket CG and reference point (world, m); these, the quaternion and the carry angle
+    /// are NaN on a rig with no bucket.
     pub bucket_cg_m: [f64; 3],
     pub bucket_reference_m: [f64; 3],
     pub bucket_quaternion_wxyz: [f64; 4],
@@ -668,26 +669,38 @@ impl Simulator {
         }
     }
 
+    /// Why the rig cannot take this equilibrium, if it cannot: the bucket below the ground, or
+    /// a slack hoist (docs/model.md §7). A rig with no bodies has neither check.
     fn check_reachable(&self, pose: &Pose) -> Option<Unreachable> {
+        self.below_ground(pose).or_else(|| self.slack_hoist(pose))
+    }
+
+    /// The bucket's lowest point below `limits.ground_z`, if it is (no bucket: never).
+    fn below_ground(&self, pose: &Pose) -> Option<Unreachable> {
         let lim = &self.rig.limits;
-        let bucket = &self.rig.bodies[self.rig.bucket];
-        let q = pose.bucket.quaternion_wxyz;
+        let bucket = &self.rig.bodies[self.rig.bucket?];
+        let b = pose.bucket.as_ref()?;
+        let q = b.quaternion_wxyz;
         let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
             q[0], q[1], q[2], q[3],
         ));
         let low = bucket
             .points
             .iter()
-            .map(|p| pose.bucket.reference_point_m[2] + (r * p.position_m).z)
-            .fold(pose.bucket.cg_m[2], f64::min);
-        if low < lim.ground_z_m {
-            return Some(Unreachable {
-                reason: format!(
-                    "the bucket would settle below the ground (lowest point z = {low:.3} m < {} m): shorten the hoist or drag rope",
-                    lim.ground_z_m
-                ),
-            });
-        }
+            .map(|p| b.reference_point_m[2] + (r * p.position_m).z)
+            .fold(b.cg_m[2], f64::min);
+        (low < lim.ground_z_m).then(|| Unreachable {
+            reason: format!(
+                "the bucket would settle below the ground (lowest point z = {low:.3} m < {} m): shorten the hoist or drag rope",
+                lim.ground_z_m
+            ),
+        })
+    }
+
+    /// The hoist rope carrying less than `limits.min_hoist_tension_fraction` of the weight, if
+    /// it does (no reeled hoist rope: never).
+    fn slack_hoist(&self, pose: &Pose) -> Option<Unreachable> {
+        let lim = &self.rig.limits;
         let hoist = self
             .rig
             .ropes
@@ -716,7 +729,10 @@ impl Simulator {
     /// A light snapshot of the current state.
     pub fn transient(&self) -> Transient {
         let k = self.schedule.at(self.t_s).knot;
-        let b = self.sys.body_pose(&self.y, self.sys.bucket, k.azimuth_rad);
+        let b = match self.sys.bucket {
+            Some(i) => self.sys.body_pose(&self.y, i, k.azimuth_rad),
+            None => crate::model::BodyPose::nan("bucket"),
+        };
         let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
             b.quaternion_wxyz[0],
             b.quaternion_wxyz[1],

@@ -125,8 +125,8 @@ impl<'a> Equations<'a> {
     /// The static equations of `sys` under `drive`: the model's stiffness, every split free.
     pub fn new(sys: &'a System, drive: &Drive) -> Equations<'a> {
         let payload_rel_m = sys
-            .bodies
-            .get(sys.bucket)
+            .bucket
+            .and_then(|b| sys.bodies.get(b))
             .map(|b| sys.payload.cg_m - b.cg_ref_m)
             .unwrap_or_else(Vec3::zeros);
         Equations {
@@ -350,8 +350,7 @@ impl<'a> Equations<'a> {
         // Point masses carried by each body: total mass and first moment (world, about own CG).
         let mut body_mass: Vec<f64> = sys.bodies.iter().map(|b| b.mass_kg).collect();
         let mut first_moment: Vec<Vec3> = vec![Vec3::zeros(); l.bodies];
-        if sys.payload.mass_kg > 0.0 && sys.bucket < l.bodies {
-            let b = sys.bucket;
+        if let Some(b) = sys.payload_body() {
             body_mass[b] += sys.payload.mass_kg;
             first_moment[b] += sys.payload.mass_kg * (cfg.world_from_body[b] * self.payload_rel_m);
         }
@@ -546,8 +545,7 @@ impl<'a> Equations<'a> {
         for (b, body) in sys.bodies.iter().enumerate() {
             v -= body.mass_kg * g.dot(&cfg.body_cg_m[b]);
         }
-        if sys.payload.mass_kg > 0.0 && sys.bucket < self.layout.bodies {
-            let b = sys.bucket;
+        if let Some(b) = sys.payload_body() {
             let p = cfg.body_cg_m[b] + cfg.world_from_body[b] * self.payload_rel_m;
             v -= sys.payload.mass_kg * g.dot(&p);
         }
@@ -675,8 +673,8 @@ impl<'a> Equations<'a> {
         let l = self.layout;
         let mut m = BlockMatrix::zeros(l);
         let mut props: Vec<MassProps> = sys.bodies.iter().map(MassProps::of).collect();
-        if sys.payload.mass_kg > 0.0 && sys.bucket < l.bodies {
-            props[sys.bucket].add_point(sys.payload.mass_kg, &self.payload_rel_m);
+        if let Some(b) = sys.payload_body() {
+            props[b].add_point(sys.payload.mass_kg, &self.payload_rel_m);
         }
         for s in &sys.strands {
             let len = self.strand_length(s, cfg);

@@ -220,11 +220,16 @@ impl System {
 
     /// Put a payload in the bucket (bucket-frame reference coordinates).
     pub fn set_payload(&mut self, payload: &Payload, rig: &RigSpec) {
-        // A rig of ropes alone (a test of the catenary) has no bucket to carry a payload.
-        if let Some(bucket) = rig.bodies.get(self.bucket) {
+        // A rig of ropes alone (a line between fixed points) has no bucket to carry a payload.
+        if let Some(bucket) = self.bucket.and_then(|b| rig.bodies.get(b)) {
             self.payload = *payload;
             self.payload_rel = payload.cg_m - bucket.cg_m;
         }
+    }
+
+    /// The body carrying a payload (the bucket), if there is a payload and a bucket.
+    pub fn payload_body(&self) -> Option<usize> {
+        self.bucket.filter(|_| self.payload.mass_kg > 0.0)
     }
 
     /// A new scratch area sized for this system.

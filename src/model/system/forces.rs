@@ -43,8 +43,8 @@ impl System {
             sc.body_force[b] = Vec3::zeros();
             sc.body_moment_w[b] = Vec3::zeros();
         }
-        if self.payload.mass_kg > 0.0 {
-            sc.props[self.bucket].add_point(self.payload.mass_kg, &self.payload_rel);
+        if let Some(b) = self.payload_body() {
+            sc.props[b].add_point(self.payload.mass_kg, &self.payload_rel);
         }
         for f in sc.machine_force.iter_mut() {
             *f = Vec3::zeros();

@@ -93,8 +93,8 @@ pub struct System {
     pub strands: Vec<Strand>,
     pub segments: Vec<Segment>,
     pub sheaves: Vec<Sheave>,
-    /// Index of the bucket among `bodies`.
-    pub bucket: usize,
+    /// Index of the bucket among `bodies`; `None` on a rig with no bodies.
+    pub bucket: Option<usize>,
     pub payload: Payload,
     /// Payload position relative to the bucket's own CG, body frame (m).
     payload_rel: Vec3,

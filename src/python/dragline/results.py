@@ -125,10 +125,11 @@ class SettleResult:
     boom_azimuth_rad: float
     payload_mass_kg: float
     payload_cg_m: Vec3
-    bucket: Body
-    #: Carry angle, lip up positive (rad and deg).
-    carry_angle_rad: float
-    carry_angle_deg: float
+    #: ``None`` on a rig with no bodies (a line between fixed points).
+    bucket: Optional[Body]
+    #: Carry angle, lip up positive (rad and deg); ``None`` without a bucket.
+    carry_angle_rad: Optional[float]
+    carry_angle_deg: Optional[float]
     bodies: Dict[str, Body]
     #: Every segment by name, in the rig's order.
     segments: Dict[str, Segment]
@@ -176,7 +177,7 @@ class SettleResult:
             boom_azimuth_rad=cmd["boom_azimuth_rad"],
             payload_mass_kg=eq["payload"]["mass_kg"],
             payload_cg_m=_tuples(eq["payload"]["cg_m"]),
-            bucket=body(pose["bucket"]),
+            bucket=body(pose["bucket"]) if pose["bucket"] is not None else None,
             carry_angle_rad=pose["carry_angle_rad"],
             carry_angle_deg=pose["carry_angle_deg"],
             bodies={b["name"]: body(b) for b in pose["bodies"]},
