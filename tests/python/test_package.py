@@ -142,10 +142,11 @@ def test_unreachable_and_not_converged_raise_with_the_result():
     assert str(e.value) in ref.stderr
     assert e.value.result.status == "unreachable"
     with pytest.raises(dragline.NotConvergedError) as e:
-        dragline.settle(8.001, 4.45, max_wall=0.1)
+        dragline.settle(8.001, 4.45, method="dynamic", max_wall=0.1)
     r = e.value.result
     assert r.status == "not_converged" and r.report.outcome == "over_budget"
     assert not r.report.converged and "raise max_wall" in str(e.value)
+    assert "try method='static'" in str(e.value)
 
 
 def test_rigs_from_a_file_a_mapping_and_a_pickle_settle_alike():
