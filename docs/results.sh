@@ -355,7 +355,8 @@ def latency(name, title):
     if blocks:
         w("| node | command → converged state, median | p99 | engine's own settle, median | beyond the engine, median | p99 |")
         w("|---|---|---|---|---|---|")
-        for label, b in blocks.items():
+        # Only the blocks with figures (the node's own startup banner also has `name:` lines).
+        for label, b in ((k, v) for k, v in blocks.items() if v):
             lat = b.get("command -> converged state", (float("nan"),) * 2)
             eng = b.get("node engine (report)", (float("nan"),) * 2)
             bey = b.get("beyond node engine", (float("nan"),) * 2)
