@@ -296,10 +296,9 @@ impl<'a> Equations<'a> {
 
     /// Place every strand's beads on its discrete catenary between the strand's ends as they
     /// stand in `cfg` (`StrandLaw::shoot`), so that every bead balances. A strand that does not
-    /// shoot (slack, or too far from its shape) keeps its beads. Returns how many were placed.
-    pub fn place_strands(&self, cfg: &mut Config) -> usize {
+    /// shoot (slack, or too far from its shape) keeps its beads.
+    pub fn place_strands(&self, cfg: &mut Config) {
         let g = self.sys.gravity;
-        let mut placed = 0;
         for s in &self.sys.strands {
             let ne = s.elements();
             let le = self.strand_length(s, cfg).l0_m / ne as f64;
@@ -314,10 +313,8 @@ impl<'a> Equations<'a> {
             if let Some(t0) = law.shoot(&a, &b, &law.guess(&nodes)) {
                 let beads = &mut cfg.beads_m[s.bead_index..s.bead_index + s.particles];
                 law.place(&a, &t0, beads);
-                placed += 1;
             }
         }
-        placed
     }
 
     /// Start, beads, end of a strand.

@@ -12,10 +12,10 @@
 //!   1. minimise the potential energy (gravity + ½·c·K_s·max(0, e)²) by Levenberg–Marquardt:
 //!      the Hessian −½(J + Jᵀ) plus μ·D (D the lumped mass matrix), μ raised until the step is
 //!      positive-definite and within the caps, the strands placed after each step, steps
-//!      accepted when they lower the energy, μ set from the gain ratio. An energy descent cannot run away: slack ropes fall taut and
-//!      the bodies swing down to a stable pose. It runs first with every element softened
-//!      (c = `SOFT_STIFFNESS_FACTORS`, so that turning bodies do not meet 10⁷ N/m chains),
-//!      then with the model's stiffness (from where Newton gave up, the model's only: the
+//!      accepted when they lower the energy, μ set from the gain ratio. An energy descent
+//!      cannot run away: slack ropes fall taut and the bodies swing down to a stable pose. It
+//!      runs first with every element softened (c = `SOFT_STIFFNESS_FACTORS`, so that turning
+//!      bodies do not meet 10⁷ N/m chains), then with the model's stiffness (from where Newton gave up, the model's only: the
 //!      softened minima lie far from a near guess). The sheave splits are unknowns of the
 //!      energy too.
 //!   2. The model's sheave equation (equal tension on both sides *at* the sheave) is not the
@@ -377,8 +377,8 @@ fn minimise_energy(
     }
 }
 
-/// The robust path from `p.cfg`: energy minimisations (softened ones first), sheave updates if
-/// needed, then Newton.
+/// The robust path from `p.cfg`: energy minimisations (first softened by each factor of `soft`,
+/// then at the model's stiffness), sheave updates if needed, then Newton.
 fn robust(
     sys: &System,
     drive: &Drive,
