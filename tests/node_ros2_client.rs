@@ -165,6 +165,12 @@ async fn ros2_client_peer_commands_and_watches() {
         .await
         .expect("state for the drag command");
     assert!(s1.report.converged, "{}", s1.report.message);
+    assert_eq!(s1.report.method, "dynamic");
+    assert!(
+        !s1.report.stiffness_positive_definite && s1.report.smallest_omega_squared.is_nan(),
+        "the dynamic settle makes no certificate: {:?}",
+        s1.report
+    );
     assert!(near(s1.command.hoist_length, ft(26.25)), "hoist kept");
     assert!(s1.carry_angle > s0.carry_angle, "shorter drag, lip up");
     let streamed = drain(&transient);

@@ -17,5 +17,17 @@ float64 max_speed
 float64 max_angular_rate
 # Largest net real force on any mass at the end, relative to the rig's total weight (1).
 float64 force_residual
+# How the equilibrium was found: "static" (solved directly, then certified at rest) or
+# "dynamic" (the damped RK4 settle, at rest when its rest check held).
+string method
+# Iterations of the static solve; 0 for the dynamic settle.
+uint32 static_iterations
+# The rest certificate of a static solve: true when the tangent stiffness reduced to the free
+# degrees of freedom passed the Cholesky test (the equilibrium is stable). False when it failed,
+# or when no certificate was made (the dynamic settle).
+bool stiffness_positive_definite
+# Smallest omega^2 of K x = omega^2 M x at the answer (an upper-bound estimate), 1/s^2; the
+# slowest mode's period is 2 pi / sqrt of it. NaN when stiffness_positive_definite is false.
+float64 smallest_omega_squared
 # Human-readable outcome: why it stopped, or why it did not converge.
 string message

@@ -52,24 +52,33 @@ fn header(frame: &str, stamp: Time) -> Header {
 /// The outcome in words, for `report.message`.
 pub fn report_text(r: &SettleReport) -> String {
     let m = &r.motion;
-    match r.outcome {
-        Outcome::Rest => format!(
+    let certified = r.certificate.as_ref().filter(|c| c.at_rest());
+    match (r.outcome, certified) {
+        (Outcome::Rest, Some(c)) if r.steps == 0 => {
+            format!(
+                "at rest: solved statically in {} iterations, certified: residual {:.2e} of weight, stiffness positive definite, smallest omega^2 {:.3e} 1/s^2",
+                r.static_iterations.unwrap_or(0),
+                c.residual,
+                c.smallest_eigenvalue_s2.unwrap_or(f64::NAN)
+            )
+        }
+        (Outcome::Rest, _) => format!(
             "at rest: {:.3} s simulated, {} steps, preset {}; final speed {:.2e} m/s, residual {:.2e} of weight",
             r.simulated_time_s, r.steps, r.preset, m.max_speed_m_s, m.force_residual
         ),
-        Outcome::InProgress => format!(
+        (Outcome::InProgress, _) => format!(
             "settling: {:.3} s simulated, {} steps, preset {}; speed {:.2e} m/s, residual {:.2e} of weight",
             r.simulated_time_s, r.steps, r.preset, m.max_speed_m_s, m.force_residual
         ),
-        Outcome::Timeout => format!(
+        (Outcome::Timeout, _) => format!(
             "NOT CONVERGED: not at rest after {:.3} s simulated (settle.max_time), preset {}; final speed {:.2e} m/s, angular rate {:.2e} rad/s, residual {:.2e} of weight",
             r.simulated_time_s, r.preset, m.max_speed_m_s, m.max_angular_rate_rad_s, m.force_residual
         ),
-        Outcome::OverBudget => format!(
+        (Outcome::OverBudget, _) => format!(
             "NOT CONVERGED: not at rest within the work budget ({} steps, {:.1} s wall), {:.3} s simulated, preset {}; final speed {:.2e} m/s, residual {:.2e} of weight",
             r.steps, r.wall_time_s, r.simulated_time_s, r.preset, m.max_speed_m_s, m.force_residual
         ),
-        Outcome::Diverged => format!(
+        (Outcome::Diverged, _) => format!(
             "NOT CONVERGED: the state diverged after {:.3} s simulated, preset {}; back to the last good state",
             r.simulated_time_s, r.preset
         ),
@@ -87,6 +96,16 @@ pub fn report(r: &SettleReport) -> ReportMsg {
         max_speed: r.motion.max_speed_m_s,
         max_angular_rate: r.motion.max_angular_rate_rad_s,
         force_residual: r.motion.force_residual,
+        method: r.method.to_string(),
+        static_iterations: r
+            .static_iterations
+            .map_or(0, |n| u32::try_from(n).unwrap_or(u32::MAX)),
+        stiffness_positive_definite: r.certificate.as_ref().is_some_and(|c| c.positive_definite),
+        smallest_omega_squared: r
+            .certificate
+            .as_ref()
+            .and_then(|c| c.smallest_eigenvalue_s2)
+            .unwrap_or(f64::NAN),
         message: report_text(r),
     }
 }

@@ -63,5 +63,9 @@ for (let rec; (rec = reader.nextRecord()); ) {
     }
   }
 }
-const replacer = (_k, v) => (typeof v === "bigint" ? Number(v) : ArrayBuffer.isView(v) ? Array.from(v) : v);
+// JSON has no NaN or infinity: a float that is not finite is written as Python's repr of it, as
+// tests/python/node_record_check.py does ("nan", "inf", "-inf").
+const finite = (v) => (Number.isNaN(v) ? "nan" : v === Infinity ? "inf" : v === -Infinity ? "-inf" : v);
+const replacer = (_k, v) =>
+  typeof v === "bigint" ? Number(v) : ArrayBuffer.isView(v) ? Array.from(v, finite) : finite(v);
 console.log(JSON.stringify({ profile, complete: reader.done(), topics, last }, replacer));

@@ -121,6 +121,10 @@ class SettleReport_(IdlStruct, typename="dragline_msgs::msg::dds_::SettleReport_
     max_speed: t.float64
     max_angular_rate: t.float64
     force_residual: t.float64
+    method: str
+    static_iterations: t.uint32
+    stiffness_positive_definite: bool
+    smallest_omega_squared: t.float64
     message: str
 
 

@@ -22,6 +22,7 @@ Run only inside .ci/netns-run.
 """
 
 import json
+import math
 import os
 import sys
 import time
@@ -52,6 +53,15 @@ def state_summary(s):
         "converged": s.report.converged,
         "message": s.report.message,
         "wall_time": s.report.wall_time,
+        "method": s.report.method,
+        "static_iterations": s.report.static_iterations,
+        "stiffness_positive_definite": s.report.stiffness_positive_definite,
+        # JSON has no NaN: a missing certificate's omega^2 is null.
+        "smallest_omega_squared": (
+            s.report.smallest_omega_squared
+            if math.isfinite(s.report.smallest_omega_squared)
+            else None
+        ),
         "frame_id": s.header.frame_id,
         "bucket_z": s.bucket_pose.position.z,
         "bodies": [b.name for b in s.bodies],

@@ -16,6 +16,7 @@ Exit 0 on success, 2 when `mcap` / `mcap-ros2-support` are missing, 1 on any oth
 
 import dataclasses
 import json
+import math
 import sys
 
 try:
@@ -31,7 +32,8 @@ except ImportError as err:  # pragma: no cover - reported by the Rust test
 def canonical(value):
     """A decoded message as JSON values: structs as dicts in field order, byte strings and
     arrays as lists of ints or floats. Works on mcap_ros2 messages (slots), rosbags messages and
-    Cyclone DDS IdlStruct dataclasses alike."""
+    Cyclone DDS IdlStruct dataclasses alike. A float that is not finite becomes its repr
+    ("nan", "inf", "-inf")."""
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         # (rosbags' classes carry their type name as a field `__msgtype__`.)
         return {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)
@@ -43,7 +45,10 @@ def canonical(value):
     if isinstance(value, (list, tuple)):
         return [canonical(v) for v in value]
     if hasattr(value, "tolist"):  # numpy arrays
-        return value.tolist()
+        return [canonical(v) for v in value.tolist()]
+    if isinstance(value, float) and not math.isfinite(value):
+        # JSON has no NaN or infinity (a state without a certificate has NaN smallest omega^2).
+        return repr(value)
     return value
 
 

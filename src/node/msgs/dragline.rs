@@ -86,6 +86,14 @@ ros_message! {
         max_angular_rate: f64 => "float64",
         /// Largest net force at the end, relative to the rig's weight.
         force_residual: f64 => "float64",
+        /// `static` or `dynamic`.
+        method: String => "string",
+        /// Iterations of the static solve (0 for the dynamic settle).
+        static_iterations: u32 => "uint32",
+        /// The rest certificate's Cholesky test passed.
+        stiffness_positive_definite: bool => "bool",
+        /// Smallest ω² of the certificate, 1/s² (NaN without one).
+        smallest_omega_squared: f64 => "float64",
         /// Outcome in words.
         message: String => "string",
     }
