@@ -1,7 +1,9 @@
 //! The paper's three-cycle pose chart on the reference rig (`cargo bench --bench chart`):
 //! hoist 31, 28.8 and 26.9 ft; drag 11 to 15 ft by 0.25 ft (51 points), static method with the
-//! chart's default rest check (the rig's 0.1 s hold), on rayon pools of 1 and 2 threads (this
-//! machine's cores); and, for scale, the one-step rest check (`rest_hold_s: Some(0.0)`) on 1.
+//! chart's default rest check (the rest certificate, docs/model.md §11), on rayon pools of 1 and
+//! 2 threads (this machine's cores); and, as the baseline, the rig's 0.1 s real-mass rest hold
+//! (`rest_hold_s: Some(0.1)`, the chart's default before the certificate) and the one-step
+//! check (`Some(0.0)`), on 1.
 //!
 //! Criterion reports the medians; the summary printed at the end repeats them with the ratio
 //! and the points' status counts.
@@ -64,10 +66,12 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(chart(pool, &rig, &preset)))
         });
     }
-    g.bench_function(
-        "three cycles, 51 points, 1 thread(s), one-step rest check",
-        |b| b.iter(|| black_box(chart_held(&pools[0].1, &rig, &preset, Some(0.0)))),
-    );
+    for (name, hold) in [("0.1 s rest hold", 0.1), ("one-step rest check", 0.0)] {
+        g.bench_function(
+            format!("three cycles, 51 points, 1 thread(s), {name}"),
+            |b| b.iter(|| black_box(chart_held(&pools[0].1, &rig, &preset, Some(hold)))),
+        );
+    }
     g.finish();
 
     let sample = chart(&pools[0].1, &rig, &preset);

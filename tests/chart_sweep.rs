@@ -1,13 +1,14 @@
 //! The chart sweep (`dragline::chart::run`) on the paper's three cycles: the default rest check
-//! (the rig's full 0.1 s hold, what `settle --method static` runs) and the quick one (one RK4
-//! step on the solved state, `rest_hold_s: Some(0.0)`) give the same statuses and poses; one thread and two give identical charts (each cycle
+//! of the static method (the rest certificate, docs/model.md §11, no step taken), the rig's full
+//! 0.1 s real-mass hold (`rest_hold_s: Some(0.1)`) and the one-step check (`Some(0.0)`) give the
+//! same statuses and poses at every point; one thread and two give identical charts (each cycle
 //! is its own warm-started sequence, whatever the pool).
 
 use dragline::chart::{run, Chart, ChartSpec, Status};
 use dragline::rig::reference_rig;
 use dragline::settle::find_preset;
 
-/// Agreement of the two rest checks: the hold moves a state at rest by round-off only.
+/// Agreement of the rest checks: the hold moves a state at rest by round-off only.
 const SAME_POSITION_M: f64 = 1e-9;
 const SAME_ANGLE_DEG: f64 = 1e-7;
 
@@ -23,29 +24,49 @@ fn three_cycles(rest_hold_s: Option<f64>, threads: usize) -> Chart {
         .expect("chart")
 }
 
-#[test]
-fn one_step_rest_check_agrees_with_the_full_hold() {
-    let quick = three_cycles(Some(0.0), 2);
-    let held = three_cycles(None, 2);
-    assert_eq!(quick.rest_hold_s, 0.0);
-    assert_eq!(held.rest_hold_s, 0.1, "the rig's hold by default");
+/// Every point of `a` against the same point of `b`: equal statuses, and the worst bucket CG
+/// (m) and carry angle (deg) differences, printed as `what`.
+fn agree(a: &Chart, b: &Chart, what: &str) {
     let mut worst = (0.0f64, 0.0f64);
-    for (a, b) in quick.points().zip(held.points()) {
-        assert_eq!(a.status, b.status, "hoist {} drag {}", a.hoist_m, a.drag_m);
-        assert_eq!(a.steps, 1, "one RK4 step");
-        assert!(b.steps > 2000, "the 0.1 s hold: {} steps", b.steps);
+    for (p, q) in a.points().zip(b.points()) {
+        assert_eq!(p.status, q.status, "hoist {} drag {}", p.hoist_m, p.drag_m);
         let d = (0..3)
-            .map(|k| (a.bucket_cg_m[k] - b.bucket_cg_m[k]).abs())
+            .map(|k| (p.bucket_cg_m[k] - q.bucket_cg_m[k]).abs())
             .fold(0.0, f64::max);
-        let g = (a.carry_angle_deg - b.carry_angle_deg).abs();
+        let g = (p.carry_angle_deg - q.carry_angle_deg).abs();
         worst = (worst.0.max(d), worst.1.max(g));
     }
-    println!(
-        "one step vs 0.1 s hold: {:.2e} m, {:.2e} deg",
-        worst.0, worst.1
+    assert_eq!(a.points().count(), b.points().count());
+    println!("{what}: {:.2e} m, {:.2e} deg", worst.0, worst.1);
+    assert!(
+        worst.0 < SAME_POSITION_M && worst.1 < SAME_ANGLE_DEG,
+        "{what}: {worst:?}"
     );
-    assert!(worst.0 < SAME_POSITION_M && worst.1 < SAME_ANGLE_DEG);
-    let statuses: Vec<Status> = quick.points().map(|p| p.status).collect();
+}
+
+#[test]
+fn certificate_one_step_and_full_hold_agree_at_every_point() {
+    let certified = three_cycles(None, 2);
+    let quick = three_cycles(Some(0.0), 2);
+    let held = three_cycles(Some(0.1), 2);
+    assert_eq!(
+        certified.rest_hold_s, None,
+        "the static method certifies by default"
+    );
+    assert_eq!(quick.rest_hold_s, Some(0.0));
+    assert_eq!(held.rest_hold_s, Some(0.1));
+    assert!(
+        certified.points().all(|p| p.steps == 0),
+        "the certificate takes no step"
+    );
+    assert!(quick.points().all(|p| p.steps == 1), "one RK4 step");
+    assert!(
+        held.points().all(|p| p.steps > 2000),
+        "the 0.1 s hold is about 2,500 steps"
+    );
+    agree(&certified, &held, "certificate vs 0.1 s hold");
+    agree(&quick, &held, "one step vs 0.1 s hold");
+    let statuses: Vec<Status> = certified.points().map(|p| p.status).collect();
     assert_eq!(
         statuses.iter().filter(|s| **s == Status::Converged).count(),
         50

@@ -158,7 +158,7 @@ fn check_part(hoist_m: &[f64], first: &Chart, p: &Part) -> Result<(), ShardError
     if c.azimuth_rad.to_bits() != first.azimuth_rad.to_bits() {
         return Err(mismatch("boom azimuth"));
     }
-    if c.rest_hold_s.to_bits() != first.rest_hold_s.to_bits() {
+    if c.rest_hold_s.map(f64::to_bits) != first.rest_hold_s.map(f64::to_bits) {
         return Err(mismatch("rest hold"));
     }
     if c.segment_names != first.segment_names || c.machine != first.machine {
@@ -232,7 +232,7 @@ mod tests {
         Chart {
             method: Method::Static,
             azimuth_rad: 0.0,
-            rest_hold_s: 0.1,
+            rest_hold_s: Some(0.1),
             segment_names: vec!["hoist_rope".into()],
             machine: Vec::new(),
             cycles: hoist

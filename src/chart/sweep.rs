@@ -23,16 +23,17 @@ pub struct ChartSpec {
     /// Payload in the bucket; `None`: the rig file's.
     pub payload: Option<Payload>,
     /// How every point's equilibrium is found: [`Method::Static`] runs
-    /// `Simulator::settle_static_with` with `RestCheck::Hold` (the static solve, warm from the
-    /// previous point, cold from slack if that fails, then the rest check held for
-    /// `rest_hold_s`); [`Method::Dynamic`]
-    /// runs `Simulator::settle` (the damped RK4 settle from the previous point's rest).
+    /// `Simulator::settle_static_reporting` (the static solve, warm from the previous point,
+    /// cold from slack if that fails, then the rest check of `rest_hold_s`);
+    /// [`Method::Dynamic`] runs `Simulator::settle` (the damped RK4 settle from the previous
+    /// point's rest).
     pub method: Method,
-    /// How long the rest check must hold (s); `None`: the rig's `settle.rest_hold_s` (the
-    /// rest criterion's 0.1 s by default), for either method. `Some(0.0)` checks one RK4 step:
-    /// about ten times faster with the static method, whose solved state has zero velocities and
-    /// a residual near 1e-10 of the rig weight, but it no longer catches an equilibrium that
-    /// drifts away (an unstable one) within the hold.
+    /// The rest check. `None`: with the static method the rest certificate
+    /// ([`RestCheck::Certificate`], docs/model.md §11: the residual, and a positive-definite
+    /// reduced stiffness, no step taken), with the dynamic method the rig's
+    /// `settle.rest_hold_s` (0.1 s). `Some(s)`: the settle loop's rest check held for `s`
+    /// seconds with f_T = 0 ([`RestCheck::Hold`]), for either method; `Some(0.0)` checks one
+    /// RK4 step.
     pub rest_hold_s: Option<f64>,
     /// Wall time after which one point's settle is stopped (s): the point is reported not
     /// converged, outcome over budget, and the cycle goes on from where it stopped.
@@ -76,8 +77,9 @@ pub struct Cycle {
 pub struct Chart {
     pub method: Method,
     pub azimuth_rad: f64,
-    /// The rest check's hold used at every point (s).
-    pub rest_hold_s: f64,
+    /// The rest check's hold used at every point (s); `None`: every point certified at rest
+    /// instead (the static method's default, docs/model.md §11).
+    pub rest_hold_s: Option<f64>,
     /// The rig's segments, in the order of every point's `segments`.
     pub segment_names: Vec<String>,
     pub machine: Vec<MachinePoint>,
@@ -167,6 +169,10 @@ fn cycle(
     let first = command(spec, hoist_m, spec.drag_m[0]);
     let mut sim = Simulator::with_settle_spec(rig.clone(), preset.clone(), &first, settle)?;
     let opts = StaticOptions::default();
+    let check = match spec.rest_hold_s {
+        None => RestCheck::Certificate,
+        Some(_) => RestCheck::Hold,
+    };
     let mut points = Vec::with_capacity(spec.drag_m.len());
     for (k, &d) in spec.drag_m.iter().enumerate() {
         if k > 0 {
@@ -180,7 +186,7 @@ fn cycle(
         let budget = WallBudget::start(spec.max_wall_s);
         let go_on = |_| budget.left();
         match spec.method {
-            Method::Static => sim.settle_static_reporting(&opts, RestCheck::Hold, &go_on),
+            Method::Static => sim.settle_static_reporting(&opts, check, &go_on),
             Method::Dynamic => sim.settle_with(&go_on),
         };
         let mut eq = sim.equilibrium();
@@ -202,10 +208,13 @@ pub fn run(
     done: &(dyn Fn(&ChartPoint) + Sync),
 ) -> Result<Chart, ChartError> {
     validate(rig, spec)?;
-    let hold = spec.rest_hold_s.unwrap_or(rig.settle.rest_hold_s);
     let settle = SettleSpec {
-        rest_hold_s: hold,
+        rest_hold_s: spec.rest_hold_s.unwrap_or(rig.settle.rest_hold_s),
         ..rig.settle
+    };
+    let hold = match (spec.method, spec.rest_hold_s) {
+        (Method::Static, None) => None,
+        _ => Some(settle.rest_hold_s),
     };
     let cycles: Vec<Cycle> = spec
         .hoist_m

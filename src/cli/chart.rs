@@ -263,8 +263,9 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         azimuth_rad: a.azimuth.si,
         payload: a.payload.payload(&rig)?,
         method: a.method,
-        // `--rest-hold` is already in the rig's settle section (RigArgs::load).
-        rest_hold_s: None,
+        // No `--rest-hold`: the static method certifies each point, the dynamic one holds for
+        // the rig's settle.rest_hold. Given, both hold for it.
+        rest_hold_s: a.rig.rest_hold,
         max_wall_s: checked("max-wall", a.max_wall, MAX_WALL)?,
     };
     create_dir(&a.out)?;
@@ -272,8 +273,12 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         .shard
         .map(|s| format!(", shard {s}: cycles {} to {}", cycles.start + 1, cycles.end))
         .unwrap_or_default();
+    let rest_check = match (spec.method, spec.rest_hold_s) {
+        (Method::Static, None) => "certificate".to_owned(),
+        (_, hold) => format!("hold {} s", hold.unwrap_or(rig.settle.rest_hold_s)),
+    };
     println!(
-        "dragline chart [{}, preset {}, method {}, {n_threads} thread(s){shard_text}]",
+        "dragline chart [{}, preset {}, method {}, rest check {rest_check}, {n_threads} thread(s){shard_text}]",
         a.rig.source(),
         preset.name,
         spec.method.as_str()
