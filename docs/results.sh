@@ -134,7 +134,8 @@ echo "load_after=$(cut -d' ' -f1-3 /proc/loadavg)" >>"$LOGS/machine"
 echo "date_after=$(date -u '+%Y-%m-%d %H:%M UTC')" >>"$LOGS/machine"
 
 # Criterion's estimates written by this run (median point estimates, ns).
-find "$TARGET/criterion" -path '*/new/benchmark.json' -newer "$LOGS/start-marker" 2>/dev/null |
+# (None when no criterion bench ran here yet: find fails on the missing directory.)
+{ find "$TARGET/criterion" -path '*/new/benchmark.json' -newer "$LOGS/start-marker" 2>/dev/null || true; } |
     while read -r f; do echo "$f"; done >"$LOGS/criterion-files"
 
 python3 - "$LOGS" "$OUT" <<'PYTHON'
