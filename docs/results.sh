@@ -4,24 +4,28 @@
 #   docs/results.sh [--quick] [--rest-paper-only] [--only NAMES] [--skip NAMES] [--out FILE]
 #
 # NAMES is a comma-separated list of: settle, statics, chart, record, node_latency,
-# node_latency_static, rest_times. Every figure in the page is parsed from the output of a
-# command the script ran (criterion's estimates for the criterion benches, the printed summary
-# for the others); the page shows each command exactly as it was run. Parts not run are listed
-# in the page as not run.
+# node_latency_static, cyclone_latency, rest_times. Every figure in the page is parsed from the
+# output of a command the script ran (criterion's estimates for the criterion benches, the
+# printed summary or JSON for the others); the page shows each command exactly as it was run.
+# Parts not run are listed in the page as not run.
 #
 # --quick    criterion's `--quick` mode (stop once the estimate is stable, at most the bench's
-#            measurement time), `quick` for the plain-harness benches (fewer runs), and only
-#            the paper's moves for rest_times. Figures from a quick run are noisier.
+#            measurement time), `quick` for the plain-harness benches (fewer runs), `--quick`
+#            for the Cyclone DDS peer (20 commands instead of 200), and only the paper's moves
+#            for rest_times. Figures from a quick run are noisier.
 # --rest-paper-only  rest_times on the paper's moves only (three runs instead of fifteen),
 #            without making the benches quick.
 #
-# The node_latency bench opens DDS, so it runs inside `.ci/netns-run` (a loopback-only network
-# namespace, root needed); everything is built outside it first, since the namespace has no
-# network. Needs python3 (to read criterion's JSON and write the page).
+# The node_latency bench and the Cyclone DDS peer (benches/peers/cyclone_latency.py) open DDS, so
+# they run inside `.ci/netns-run` (a loopback-only network namespace, root needed); everything is
+# built outside it first, since the namespace has no network. The peer runs the release binary
+# (DRAGLINE_BIN if set, else target/release/dragline, built here) with the Python of .ci/venv if
+# there is one, else python3, which must import cyclonedds. Needs python3 (to read criterion's
+# JSON and write the page).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-ALL="settle,statics,chart,record,node_latency,node_latency_static,rest_times"
+ALL="settle,statics,chart,record,node_latency,node_latency_static,cyclone_latency,rest_times"
 QUICK=0
 REST_PAPER_ONLY=0
 ONLY="$ALL"
@@ -34,7 +38,7 @@ while [ "$#" -gt 0 ]; do
         --skip) SKIP="$2"; shift ;;
         --out) OUT="$2"; shift ;;
         --rest-paper-only) REST_PAPER_ONLY=1 ;;
-        -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
         *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -83,6 +87,10 @@ if [ "${#bench_targets[@]}" -gt 0 ]; then
     echo "results.sh: building the benches" >&2
     cargo bench --no-run "${bench_targets[@]}" >&2
 fi
+if wanted cyclone_latency && [ -z "${DRAGLINE_BIN:-}" ]; then
+    echo "results.sh: building the node" >&2
+    cargo build --release --bin dragline >&2
+fi
 if wanted rest_times; then
     echo "results.sh: building the examples" >&2
     cargo build --release --example rest_times >&2
@@ -117,6 +125,16 @@ wanted record && run record -- cargo bench --bench record "${PLAIN_ARGS[@]}"
 wanted node_latency && run node_latency -- .ci/netns-run cargo bench --bench node_latency "${PLAIN_ARGS[@]}"
 wanted node_latency_static && run node_latency_static NODE_LATENCY_ENGINE=static -- \
     .ci/netns-run cargo bench --bench node_latency "${PLAIN_ARGS[@]}"
+if wanted cyclone_latency; then
+    peer_py=python3
+    [ -x .ci/venv/bin/python3 ] && peer_py=.ci/venv/bin/python3
+    peer_args=(--json)
+    [ "$QUICK" = 1 ] && peer_args+=(--quick)
+    peer_env=()
+    [ -n "${DRAGLINE_BIN:-}" ] && peer_env+=("DRAGLINE_BIN=$DRAGLINE_BIN")
+    run cyclone_latency "${peer_env[@]}" -- \
+        .ci/netns-run "$peer_py" benches/peers/cyclone_latency.py "${peer_args[@]}"
+fi
 if wanted rest_times; then
     cases=("PRESET=project" "PRESET=linear" "PRESET=paper")
     if [ "$QUICK" = 0 ] && [ "$REST_PAPER_ONLY" = 0 ]; then
@@ -208,7 +226,7 @@ w(f"- date: {m.get('date', '?')} to {m.get('date_after', '?')}; commit `{m.get('
   + (" with uncommitted changes" if m.get("dirty") == "1" else ""))
 w(f"- {m.get('rustc', '?')}")
 if m.get("quick") == "1":
-    w("- quick mode: criterion `--quick`, fewer runs of the plain benches, rest times on the paper's moves only")
+    w("- quick mode: criterion `--quick`, fewer runs of the plain benches and the Cyclone DDS peer, rest times on the paper's moves only")
 if busy:
     w("")
     w(f"The load average shows other work running beside the benches on this {cores}-core {kind}:")
@@ -380,6 +398,55 @@ if ran("node_latency"):
     latency("node_latency", "Command to converged state over DDS, dynamic engine (`benches/node_latency.rs`)")
 if ran("node_latency_static"):
     latency("node_latency_static", "Command to converged state over DDS, static engine (`benches/node_latency.rs`)")
+
+# --- the Cyclone DDS peer ---
+if ran("cyclone_latency"):
+    w("## Command to answer as a Cyclone DDS peer sees it (`benches/peers/cyclone_latency.py`)")
+    w("")
+    section_cmd("cyclone_latency")
+    r = None
+    for l in reversed(outs("cyclone_latency")[0].splitlines()):
+        if l.startswith("{"):
+            try:
+                r = json.loads(l)
+            except ValueError:
+                pass
+            break
+    if r:
+        w(f"The real node (`dragline node`, engine {r['engine']}, recording on) and an Eclipse Cyclone DDS")
+        w(f"{r['cyclonedds']} Python peer on one loopback: hoist {r['hoist_ft']} ft published once, then the drag")
+        w(f"length alternated {r['drag_ft'][0]} ↔ {r['drag_ft'][1]} ft, one command in flight, {r['gap_s']} s from an")
+        w(f"answer to the next command; {r['samples']} commands measured after {r['warmup']} warm-up ones. Times")
+        w("from the peer's write to the arrival of each answer (nearest-rank percentiles); the")
+        w("baseline is the node's own engine time, reported in the same `state`.")
+        w("")
+        w("| | median | p90 | p99 | max |")
+        w("|---|---|---|---|---|")
+        for key, label in (("state_ms", "command → converged `state`"),
+                           ("carry_angle_ms", "command → `carry_angle` sample"),
+                           ("engine_ms", "node engine (`state.report.wall_time`)"),
+                           ("beyond_engine_ms", "`state` latency − engine time")):
+            f = r[key]
+            w(f"| {label} | {f['median']:.2f} ms | {f['p90']:.2f} ms | {f['p99']:.2f} ms | {f['max']:.2f} ms |")
+        w("")
+        # After the warm-up the longer length is always reached by paying the drag rope out.
+        longer = str(max(float(d) for d in r["by_step"]))
+        steps = "; ".join(f"to {d} ft ({'paying the drag rope out' if d == longer else 'shortening it'}) "
+                          f"`state` {b['state_median_ms']:.2f} ms, engine {b['engine_median_ms']:.2f} ms"
+                          for d, b in r["by_step"].items())
+        w(f"Medians per step: {steps}.")
+        w(f"Median `state` latency / median engine time: {r['state_ms']['median'] / r['engine_ms']['median']:.2f}.")
+        w("")
+        t = r["target"]
+        w(f"The target (median ≤ {t['median_ms']:g} ms and p99 ≤ {t['p99_ms']:g} ms, recording on) is "
+          + ("met." if t["met"] else "**not met**."))
+        w(f"The bag: {r['bag_bytes']:,} bytes in {r['bag_files']} file(s)"
+          + (f", {r['bag_finished']}" if r.get("bag_finished") else "") + ".")
+        w("")
+    else:
+        err = summary_lines(read(os.path.join(logs, "cyclone_latency.err")), lambda l: l.startswith("cyclone_latency:"))
+        w("No figures: the peer printed none" + (f" ({err[-1].strip()})" if err else "") + ".")
+        w("")
 
 # --- rest times ---
 if ran("rest_times"):
