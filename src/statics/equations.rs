@@ -118,6 +118,10 @@ pub struct Equations<'a> {
     /// Splits held at a stop (m), per sheave: there the equation of the sheave is u = stop
     /// (written (stop − u)·W/L, N) in place of equal tensions, the stop taking the difference.
     pub held_splits: Vec<Option<f64>>,
+    /// Jacobian only: a slack element counts as just taut (tension 0, slope c·K_s), so the
+    /// Jacobian bounds the tangent stiffness of every nearby configuration; the residual is
+    /// unchanged. Off for the model; on for the fictitious masses of `relax` (docs/model.md §10).
+    pub slack_as_taut: bool,
     /// Payload position relative to the bucket's own CG, body frame (m).
     payload_rel_m: Vec3,
 }
@@ -141,12 +145,19 @@ impl<'a> Equations<'a> {
             payload_rel_m,
             stiffness_factor: 1.0,
             held_splits: vec![None; sys.sheaves.len()],
+            slack_as_taut: false,
         }
     }
 
     /// The same equations with sheave splits held at the given values (m; `None`: free).
     pub fn holding(mut self, held_splits: &[Option<f64>]) -> Equations<'a> {
         self.held_splits = held_splits.to_vec();
+        self
+    }
+
+    /// The same equations with slack elements counted as just taut in the Jacobian.
+    pub fn with_slack_as_taut(mut self) -> Equations<'a> {
+        self.slack_as_taut = true;
         self
     }
 
@@ -419,12 +430,12 @@ impl<'a> Equations<'a> {
                 let d = qn.position() - pn.position();
                 let len_m = d.norm().max(1e-12);
                 let ext = len_m - le;
-                if ext <= 0.0 {
+                if ext <= 0.0 && !(self.slack_as_taut && jac.is_some()) {
                     continue;
                 }
                 // Tension T = c·K_s·e, its slope dT/de and dT/dLe (K_s = EA/Le, e = s − Le).
                 let dt_de = self.stiffness_factor * ks;
-                let t = dt_de * ext;
+                let t = dt_de * ext.max(0.0);
                 let dt_dle = -t / le - dt_de;
                 let f = d * (t / len_m);
                 for (node, sigma) in [(pn, 1.0), (qn, -1.0)] {

@@ -9,6 +9,8 @@
 //!   elimination and a Schur complement.
 //! - `strand`: the discrete elastic catenary of one strand between its ends, by shooting; the
 //!   solver places every strand's beads on it after each step.
+//! - `relax`: dynamic relaxation in fictitious time (mass-scaled, kinetic or viscous damping),
+//!   for comparison with the solver.
 //! - `certificate`: `certify`, the rest certificate of a configuration: residual within the
 //!   rest tolerance and the reduced tangent stiffness positive definite (a stable equilibrium).
 //! - `solver`: `solve` (Newton from a guess such as a settled state or a previous equilibrium,
@@ -28,6 +30,7 @@ pub mod certificate;
 pub mod equations;
 pub mod linear;
 pub mod matrix;
+pub mod relax;
 pub mod solver;
 pub mod strand;
 
@@ -35,6 +38,9 @@ pub use certificate::{certify, tangent, Certificate, Tangent};
 pub use equations::{Config, Equations, Residual};
 pub use linear::{Factors, Structure};
 pub use matrix::{BlockMatrix, Layout, Sink};
+pub use relax::{
+    relax, relax_cold, relax_then_solve, Damping, Placement, RelaxOptions, Relaxation,
+};
 pub use solver::{
     solve, solve_cold, Phases, StaticError, StaticOptions, StaticSolution, SOFT_STIFFNESS_FACTORS,
 };
