@@ -3,16 +3,25 @@
 //!   example shortens the drag 14.6 → 14.1 ft at hoist 26.25 ft; paying out 14.1 → 14.6 ft
 //!   leaves the drag rope slack in the guess, the harder case);
 //! - cold: from the slack start (`solve_cold`) at the same two points;
-//! - polish: from the settled state of the dynamic simulation (Newton only).
+//! - polish: from the settled state of the dynamic simulation (Newton only);
+//! - relax: dynamic relaxation (`statics::relax`, kinetic damping, strands placed at the peaks)
+//!   to the rest criterion (1e-6 of the weight) on the two warm steps and the cold start at
+//!   14.6 ft, and relaxation to 1e-1 finished by `solve` (the best of the tolerances the summary
+//!   tries).
 //!
 //! Criterion reports medians (single thread); the summary printed at the end repeats them with
-//! the iteration counts.
+//! the iteration counts, and times the other relaxation variants (viscous damping, strands
+//! placed never or after every step; Newton after 1, 1e-1, 1e-2 and 1e-3 of the weight).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use dragline::model::initial::slack_state;
 use dragline::model::{Drive, System};
 use dragline::rig::reference_rig;
 use dragline::settle::{Command, Simulator};
-use dragline::statics::{solve, solve_cold, StaticOptions, StaticSolution};
+use dragline::statics::{
+    relax, relax_then_solve, solve, solve_cold, Damping, Placement, RelaxOptions, Relaxation,
+    StaticOptions, StaticSolution,
+};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -81,6 +90,33 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
+    // Dynamic relaxation on the same problems: warm both ways, cold at 14.6 ft.
+    let slack = slack_state(&sys, &drive(&sys, 14.6));
+    let problems: [(&str, f64, &[f64]); 3] = [
+        ("warm_shorten_0.5ft", 14.1, &long.state),
+        ("warm_pay_out_0.5ft", 14.6, &short.state),
+        ("cold_14.6ft", 14.6, &slack),
+    ];
+    let dr = RelaxOptions::default();
+    let loose = RelaxOptions {
+        tolerance: 1e-1,
+        ..dr
+    };
+    let mut g = c.benchmark_group("relax");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_secs(1));
+    for (name, ft, from) in problems {
+        let d = drive(&sys, ft);
+        g.bench_function(format!("dr_{name}"), |b| {
+            b.iter(|| relax(&sys, &d, black_box(from), &dr).expect("relax"))
+        });
+        g.bench_function(format!("dr_newton_{name}"), |b| {
+            b.iter(|| relax_then_solve(&sys, &d, black_box(from), &loose, &opts).expect("dr+n"))
+        });
+    }
+    g.finish();
+
     println!("\nsummary (median of 31 runs, this process):");
     let line = |name: &str, f: &dyn Fn() -> StaticSolution| {
         let sol = f();
@@ -95,15 +131,17 @@ fn bench(c: &mut Criterion) {
             sol.phases.energy,
             sol.residual
         );
+        t
     };
     let (d141, d146) = (drive(&sys, 14.1), drive(&sys, 14.6));
-    line("warm 14.6 -> 14.1 ft", &|| {
+    let mut base = [0.0; 3];
+    base[0] = line("warm 14.6 -> 14.1 ft", &|| {
         solve(&sys, &d141, &long.state, &opts).expect("warm")
     });
-    line("warm 14.1 -> 14.6 ft", &|| {
+    base[1] = line("warm 14.1 -> 14.6 ft", &|| {
         solve(&sys, &d146, &short.state, &opts).expect("warm")
     });
-    line("cold 14.6 ft", &|| {
+    base[2] = line("cold 14.6 ft", &|| {
         solve_cold(&sys, &d146, &opts).expect("cold")
     });
     line("cold 14.1 ft", &|| {
@@ -112,6 +150,96 @@ fn bench(c: &mut Criterion) {
     line("polish settled", &|| {
         solve(&sys, &d146, &settled, &opts).expect("polish")
     });
+
+    // Each line ends with the ratio to the static solve of the same problem, above.
+    let relaxed = |name: &str, runs: usize, base: f64, f: &dyn Fn() -> Relaxation| {
+        let r = f();
+        let t = median(runs, || {
+            black_box(f());
+        });
+        println!(
+            "  {name:<50} {:>9.2} ms  {:>6} steps, {:>4} peaks, residual {:.1e}  x{:.1}",
+            t * 1e3,
+            r.steps,
+            r.peaks,
+            r.residual,
+            t / base
+        );
+    };
+    let labels = [
+        "warm 14.6 -> 14.1 ft",
+        "warm 14.1 -> 14.6 ft",
+        "cold 14.6 ft",
+    ];
+    println!(
+        "relaxation to 1e-6 of the weight, kinetic damping, strands placed at the peaks \
+         (median of 11; x: time over the static solve's):"
+    );
+    for (((_, ft, from), label), t0) in problems.iter().zip(labels).zip(base) {
+        let d = drive(&sys, *ft);
+        relaxed(label, 11, t0, &|| {
+            relax(&sys, &d, from, &dr).expect("relax")
+        });
+    }
+    println!("relaxation then Newton (median of 11):");
+    for tol in [1.0, 1e-1, 1e-2, 1e-3] {
+        let o = RelaxOptions {
+            tolerance: tol,
+            ..dr
+        };
+        for (((_, ft, from), label), t0) in problems.iter().zip(labels).zip(base) {
+            let d = drive(&sys, *ft);
+            let f = || relax_then_solve(&sys, &d, from, &o, &opts).expect("dr+n");
+            let (r, sol) = f();
+            let t = median(11, || {
+                black_box(f());
+            });
+            println!(
+                "  {:<50} {:>9.2} ms  {:>6} steps, then {:>2} iterations (Newton {}, energy {})  \
+                 x{:.1}",
+                format!("to {tol:.0e}, {label}"),
+                t * 1e3,
+                r.steps,
+                sol.iterations,
+                sol.phases.newton,
+                sol.phases.energy,
+                t / t0
+            );
+        }
+    }
+    println!("relaxation variants to 1e-6 (median of 3):");
+    let variants = [
+        ("kinetic, never placed", Damping::Kinetic, Placement::Never),
+        (
+            "kinetic, placed every step",
+            Damping::Kinetic,
+            Placement::EveryStep,
+        ),
+        ("viscous, never placed", Damping::Viscous, Placement::Never),
+        (
+            "viscous, placed at the peaks",
+            Damping::Viscous,
+            Placement::AtPeaks,
+        ),
+        (
+            "viscous, placed every step",
+            Damping::Viscous,
+            Placement::EveryStep,
+        ),
+    ];
+    for (vname, damping, placement) in variants {
+        let o = RelaxOptions {
+            damping,
+            placement,
+            ..dr
+        };
+        for (((_, ft, from), label), t0) in problems.iter().zip(labels).zip(base) {
+            let d = drive(&sys, *ft);
+            relaxed(&format!("{vname}, {label}"), 3, t0, &|| {
+                relax(&sys, &d, from, &o).expect("relax")
+            });
+        }
+    }
 }
 
 criterion_group!(benches, bench);
