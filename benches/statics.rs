@@ -28,12 +28,9 @@ use std::time::{Duration, Instant};
 const FT: f64 = 0.3048;
 const HOIST_FT: f64 = 26.25;
 
+/// The rig held at the hoist length and drag `drag_ft`, azimuth 0.
 fn drive(sys: &System, drag_ft: f64) -> Drive {
-    Drive {
-        hoist_free_m: HOIST_FT * FT - sys.hoist_reel_offset_m,
-        drag_free_m: drag_ft * FT - sys.drag_reel_offset_m,
-        ..Drive::default()
-    }
+    sys.held(HOIST_FT * FT, drag_ft * FT, 0.0)
 }
 
 /// Median wall time (s) of `f` over `n` runs.
