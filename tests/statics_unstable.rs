@@ -15,10 +15,12 @@
 //! - The static settle (`Simulator::settle_static`, the default of every command) started next to
 //!   the balanced bar does not answer with it: Newton finds it, the certificate refuses it, and
 //!   the dynamic settle that carries on topples the bar and hangs it.
-//! - The rig's 0.1 s real-mass hold does *not* refuse the balanced bar, even tipped by 1e-6 rad:
-//!   that mode grows as e^{ωt} with ω ≈ 10 1/s, about threefold within the hold, and its
-//!   velocities stay far below the rest tolerances. A 3 s hold refuses it. The certificate, not
-//!   the hold, is what tells the two apart.
+//! - The rig's 0.1 s real-mass hold cannot see the balanced bar fall: that mode grows as e^{ωt}
+//!   with ω ≈ 10 1/s, about threefold within the hold, and its velocities stay far below the
+//!   rest tolerances. So when the hold completes, the settle loop asks the certificate; refused,
+//!   it nudges every body and settles on. The settle loop's rest check therefore refuses the bar
+//!   tipped by 1e-6 rad, and the paper's dynamic settle started exactly balanced (where it used to
+//!   end at rest) topples it and hangs it.
 
 use dragline::model::{System, Vec3};
 use dragline::rig::{parse_rig, RigSpec};
@@ -231,14 +233,31 @@ fn the_static_settle_does_not_answer_with_the_balanced_bar() {
 }
 
 #[test]
-fn the_short_hold_does_not_see_the_balanced_bar_topple_but_a_long_one_does() {
+fn the_settle_loops_rest_check_refuses_the_balanced_bar() {
     let rig = bar_rig(CG_OFFSET_M);
     let (y, _) = solved(&rig);
-    // Tip it by 1e-6 rad about the hooks' line (y), as round-off or a breath of wind would.
+    // Tipped by 1e-6 rad about the hooks' line (y), as round-off or a breath of wind would: the
+    // unstable mode grows only threefold within the 0.1 s hold, so the real-mass motion alone
+    // stays within the rest tolerances; when the hold completes the settle loop asks the
+    // certificate, which refuses, and it nudges the bar and settles on.
     let tipped = tip(&rig, &y, 1e-6);
     assert!(
-        held_for(&rig, &tipped, 0.1),
-        "the 0.1 s hold passes the balanced bar: the unstable mode grows only threefold in it"
+        !held_for(&rig, &tipped, 0.1),
+        "the 0.1 s rest check refuses it"
     );
-    assert!(!held_for(&rig, &tipped, 3.0), "a 3 s hold sees it topple");
+    // Exactly balanced, the paper's dynamic settle itself ends there at rest by the hold; the
+    // nudge topples the bar, and the settle hangs it.
+    let preset = find_preset(&rig, None).expect("the rig's preset");
+    let mut sim = Simulator::new(rig.clone(), preset, &command()).expect("simulator");
+    sim.set_state(&y);
+    let r = sim.settle();
+    assert!(r.converged, "{r:?}");
+    println!(
+        "the dynamic settle from the balanced bar: at rest after {:.2} s simulated",
+        r.simulated_time_s
+    );
+    assert!(
+        cg_above_hooks(&rig, sim.state()) < -0.99 * CG_OFFSET_M,
+        "it toppled and hangs"
+    );
 }

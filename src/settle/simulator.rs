@@ -154,6 +154,12 @@ const SLACK_PAYOUT: f64 = 0.03;
 /// Steps between non-finite checks and rollback snapshots.
 const GUARD_EVERY: u64 = 200;
 
+/// Most nudges per command off a rest the certificate finds unstable (docs/model.md §11).
+const MAX_NUDGES: u32 = 3;
+/// Angular rate given to every body to nudge it off an unstable rest (rad/s): ten times the
+/// reference rig's rest tolerance, so the rest check fails and the settle goes on.
+const NUDGE_RAD_S: f64 = 1e-2;
+
 /// The settle engine. `pose`, `equilibrium` and `transient` need a rig with a bucket; stepping
 /// and settling work for any rig (a rope between two machine points, say).
 #[derive(Debug, Clone)]
@@ -184,6 +190,8 @@ pub struct Simulator {
     diverged: bool,
     static_iterations: Option<usize>,
     certificate: Option<Certificate>,
+    /// Nudges off an unstable rest since the last command (see [`Simulator::confirm_stable`]).
+    nudges: u32,
     /// Most RK4 steps a settle may take ([`MAX_STEPS`] unless set).
     step_budget: u64,
 }
@@ -257,6 +265,7 @@ impl Simulator {
             diverged: false,
             static_iterations: None,
             certificate: None,
+            nudges: 0,
             step_budget: MAX_STEPS,
             schedule,
             preset,
@@ -383,6 +392,7 @@ impl Simulator {
         self.diverged = false;
         self.static_iterations = None;
         self.certificate = None;
+        self.nudges = 0;
         self.ctl.restart();
         // The step must resolve the stiffest element over the whole move: check both ends.
         let a = step_bound(
@@ -452,9 +462,34 @@ impl Simulator {
         }
         let moving = self.schedule.moving(self.t_s);
         let weight_n = self.sys.total_weight(&self.sc);
+        let was_at_rest = self.ctl.at_rest();
         self.ctl
             .update(self.t_s, moving, &self.motion, &self.settle, weight_n);
+        if !was_at_rest && self.ctl.at_rest() {
+            self.confirm_stable();
+        }
         true
+    }
+
+    /// The rest check has just held: if the state is balanced but its reduced tangent stiffness
+    /// is not positive definite (an unstable equilibrium the hold cannot see fall within
+    /// 0.1 s, docs/model.md §11), nudge every body by [`NUDGE_RAD_S`] and settle on, at most
+    /// [`MAX_NUDGES`] times per command. A state the certificate cannot judge is left as the
+    /// hold found it.
+    fn confirm_stable(&mut self) {
+        if self.nudges >= MAX_NUDGES || self.sys.bodies.is_empty() {
+            return;
+        }
+        let drive = self.drive(self.t_s, 0.0);
+        let Ok(cert) = certify(&self.sys, &drive, &self.y, self.settle.rest_force_residual) else {
+            return;
+        };
+        if cert.positive_definite || cert.residual > cert.tolerance {
+            return;
+        }
+        self.nudges += 1;
+        self.sys.nudge_bodies(&mut self.y, NUDGE_RAD_S);
+        self.ctl.restart();
     }
 
     /// At rest, and at the commanded lengths and azimuth: the move is over. Only this is

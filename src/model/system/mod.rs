@@ -204,6 +204,16 @@ impl System {
         sh.mass_per_length_kg_m * sh.total_length_m
     }
 
+    /// Add `rate_rad_s` to every body's angular velocity about its own x and y axes in state
+    /// `y` (a nudge off an unstable equilibrium: every mode of the bodies gets some of it).
+    pub fn nudge_bodies(&self, y: &mut [f64], rate_rad_s: f64) {
+        for b in 0..self.bodies.len() {
+            let o = self.body_offset + BODY_STATES * b;
+            y[o + 10] += rate_rad_s;
+            y[o + 11] += rate_rad_s;
+        }
+    }
+
     fn body_state<'a>(&self, y: &'a [f64], b: usize) -> &'a [f64] {
         let o = self.body_offset + BODY_STATES * b;
         &y[o..o + BODY_STATES]
