@@ -62,8 +62,9 @@ fn static_path_matches_the_dynamic_settle() {
     // bucket where the certificate left it.
     held.command(&cmd(4.29768)).expect("valid");
     let h = held.settle_static_with(&StaticOptions::default(), RestCheck::Hold);
+    // Certified too, when the hold completed (a stable rest: the settle loop asks).
     assert!(
-        h.converged && h.steps > 2000 && h.certificate.is_none(),
+        h.converged && h.steps > 2000 && h.certificate.as_ref().is_some_and(|c| c.at_rest()),
         "{h:?}"
     );
     let hp = held.equilibrium().pose.bucket_or_nan().cg_m;

@@ -166,9 +166,10 @@ async fn ros2_client_peer_commands_and_watches() {
         .expect("state for the drag command");
     assert!(s1.report.converged, "{}", s1.report.message);
     assert_eq!(s1.report.method, "dynamic");
+    assert_eq!(s1.report.static_iterations, 0);
     assert!(
-        !s1.report.stiffness_positive_definite && s1.report.smallest_omega_squared.is_nan(),
-        "the dynamic settle makes no certificate: {:?}",
+        s1.report.stiffness_positive_definite && s1.report.smallest_omega_squared > 0.0,
+        "the dynamic settle's rest is certified when its hold completes: {:?}",
         s1.report
     );
     assert!(near(s1.command.hoist_length, ft(26.25)), "hoist kept");

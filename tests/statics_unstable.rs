@@ -24,7 +24,7 @@
 
 use dragline::model::{System, Vec3};
 use dragline::rig::{parse_rig, RigSpec};
-use dragline::settle::{find_preset, Command, Simulator};
+use dragline::settle::{find_preset, Command, Method, Simulator};
 use dragline::statics::{certify, solve, solve_cold, Equations, StaticOptions};
 use nalgebra::UnitQuaternion;
 
@@ -219,12 +219,15 @@ fn the_static_settle_does_not_answer_with_the_balanced_bar() {
         r.simulated_time_s
     );
     assert!(r.converged, "{r:?}");
-    let refused = r
+    assert!(
+        r.method == Method::Dynamic && r.static_iterations.is_none() && r.steps > 0,
+        "the static answer was refused and the dynamic settle carried on: {r:?}"
+    );
+    let cert = r
         .certificate
         .as_ref()
-        .expect("the refused certificate is kept");
-    assert!(!refused.positive_definite, "{refused:?}");
-    assert!(r.steps > 0, "the dynamic settle carried on");
+        .expect("the final rest's certificate");
+    assert!(cert.at_rest(), "{cert:?}");
     let y = sim.state().to_vec();
     assert!(
         cg_above_hooks(&rig, &y) < -0.99 * CG_OFFSET_M,
@@ -252,6 +255,7 @@ fn the_settle_loops_rest_check_refuses_the_balanced_bar() {
     sim.set_state(&y);
     let r = sim.settle();
     assert!(r.converged, "{r:?}");
+    assert!(r.certificate.as_ref().is_some_and(|c| c.at_rest()), "{r:?}");
     println!(
         "the dynamic settle from the balanced bar: at rest after {:.2} s simulated",
         r.simulated_time_s

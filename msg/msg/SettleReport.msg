@@ -22,9 +22,10 @@ float64 force_residual
 string method
 # Iterations of the static solve; 0 for the dynamic settle.
 uint32 static_iterations
-# The rest certificate of a static solve: true when the tangent stiffness reduced to the free
-# degrees of freedom passed the Cholesky test (the equilibrium is stable). False when it failed,
-# or when no certificate was made (the dynamic settle).
+# The rest certificate of the answer (of the static solve, or made when the dynamic settle's
+# rest hold completed): true when the tangent stiffness reduced to the free degrees of freedom
+# passed the Cholesky test (the equilibrium is stable). False when it failed, or when no
+# certificate was made.
 bool stiffness_positive_definite
 # Smallest omega^2 of K x = omega^2 M x at the answer (an upper-bound estimate), 1/s^2; the
 # slowest mode's period is 2 pi / sqrt of it. NaN when stiffness_positive_definite is false.

@@ -205,6 +205,16 @@ pub fn print_human(source: &str, eq: &Equilibrium, reels: bool) {
         "         final max speed {:.2e} m/s, angular rate {:.2e} rad/s, force residual {:.2e} of weight",
         r.motion.max_speed_m_s, r.motion.max_angular_rate_rad_s, r.motion.force_residual
     );
+    if let (None, Some(c)) = (r.static_iterations, &r.certificate) {
+        let stiffness = match c.smallest_eigenvalue_s2 {
+            Some(w) if c.positive_definite => {
+                format!("stiffness positive definite, smallest omega^2 {w:.4e} 1/s^2")
+            }
+            _ if c.positive_definite => "stiffness positive definite".to_owned(),
+            _ => "stiffness NOT positive definite: an unstable equilibrium".to_owned(),
+        };
+        println!("         certified when the rest hold completed: {stiffness}");
+    }
     let p = &eq.pose;
     match (&p.bucket, p.carry_angle_deg) {
         (Some(b), Some(carry_deg)) => print_bucket(b, carry_deg),

@@ -55,9 +55,10 @@ pub struct SettleReport {
     pub method: Method,
     /// Iterations of the static solve, for the `static` method.
     pub static_iterations: Option<usize>,
-    /// The rest certificate of the static solution (docs/model.md §11), when the static method
-    /// certified it: balanced and stable. A refused one is kept too; the dynamic settle then
-    /// carried on from the state before the solve and its rest hold accepted the answer.
+    /// The rest certificate (docs/model.md §11) of the answer: of the static solution when the
+    /// static method certified it, else of the state the settle loop's rest hold accepted
+    /// (made when the hold completed). A static solution the certificate refused keeps its
+    /// certificate until the dynamic settle that carries on reaches rest.
     pub certificate: Option<Certificate>,
 }
 
@@ -474,22 +475,21 @@ impl Simulator {
     /// The rest check has just held: if the state is balanced but its reduced tangent stiffness
     /// is not positive definite (an unstable equilibrium the hold cannot see fall within
     /// 0.1 s, docs/model.md §11), nudge every body by [`NUDGE_RAD_S`] and settle on, at most
-    /// [`MAX_NUDGES`] times per command. A state the certificate cannot judge is left as the
-    /// hold found it.
+    /// [`MAX_NUDGES`] times per command. Otherwise the certificate is the report's. A state the
+    /// certificate cannot judge is left as the hold found it.
     fn confirm_stable(&mut self) {
-        if self.nudges >= MAX_NUDGES || self.sys.bodies.is_empty() {
-            return;
-        }
         let drive = self.drive(self.t_s, 0.0);
         let Ok(cert) = certify(&self.sys, &drive, &self.y, self.settle.rest_force_residual) else {
             return;
         };
-        if cert.positive_definite || cert.residual > cert.tolerance {
+        let unstable = !cert.positive_definite && cert.residual <= cert.tolerance;
+        if unstable && self.nudges < MAX_NUDGES && !self.sys.bodies.is_empty() {
+            self.nudges += 1;
+            self.sys.nudge_bodies(&mut self.y, NUDGE_RAD_S);
+            self.ctl.restart();
             return;
         }
-        self.nudges += 1;
-        self.sys.nudge_bodies(&mut self.y, NUDGE_RAD_S);
-        self.ctl.restart();
+        self.certificate = Some(cert);
     }
 
     /// At rest, and at the commanded lengths and azimuth: the move is over. Only this is
