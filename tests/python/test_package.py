@@ -219,7 +219,8 @@ def test_chart_equals_the_command_lines_csv(tmp_path):
 
 def test_the_gil_is_released_while_the_engine_runs():
     """A Python thread counts while a chart runs in another: with the GIL held by the engine
-    it could not count at all during the call."""
+    it could not count at all during the call. The chart runs the paper's dynamic settle (two
+    points, seconds), long enough to tell; the static one takes about 0.1 s."""
     counts = {"during": 0}
     running = threading.Event()
     stop = threading.Event()
@@ -234,7 +235,7 @@ def test_the_gil_is_released_while_the_engine_runs():
     try:
         running.set()
         t0 = time.perf_counter()
-        dragline.chart([9.4488, 8.77824], [3.3528 + 0.0762 * k for k in range(15)])
+        dragline.chart([9.4488], [3.3528, 3.429], method="dynamic")
         wall = time.perf_counter() - t0
         running.clear()
     finally:
