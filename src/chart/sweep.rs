@@ -41,6 +41,16 @@ pub struct ChartSpec {
 }
 
 impl ChartSpec {
+    /// The hold every point's rest check runs (s), `rig_hold_s` (the rig's
+    /// `settle.rest_hold_s`) unless `rest_hold_s` says otherwise; `None`: every point certified
+    /// instead (the static method without a hold).
+    pub fn hold_s(&self, rig_hold_s: f64) -> Option<f64> {
+        match (self.method, self.rest_hold_s) {
+            (Method::Static, None) => None,
+            (_, hold) => Some(hold.unwrap_or(rig_hold_s)),
+        }
+    }
+
     /// The paper's three cycles on the static method: hoist 31, 28.8 and 26.9 ft; drag 11 to
     /// 15 ft by 0.25 ft (17 points a cycle; `dragline chart --hoist 31ft,28.8ft,26.9ft --drag
     /// 11ft:15ft:0.25ft`), boom azimuth 0, the rig's payload; `rest_hold_s` as in the field.
@@ -212,10 +222,7 @@ pub fn run(
         rest_hold_s: spec.rest_hold_s.unwrap_or(rig.settle.rest_hold_s),
         ..rig.settle
     };
-    let hold = match (spec.method, spec.rest_hold_s) {
-        (Method::Static, None) => None,
-        _ => Some(settle.rest_hold_s),
-    };
+    let hold = spec.hold_s(rig.settle.rest_hold_s);
     let cycles: Vec<Cycle> = spec
         .hoist_m
         .par_iter()

@@ -273,10 +273,9 @@ pub fn run(a: &ChartArgs) -> Result<(), Failure> {
         .shard
         .map(|s| format!(", shard {s}: cycles {} to {}", cycles.start + 1, cycles.end))
         .unwrap_or_default();
-    let rest_check = match (spec.method, spec.rest_hold_s) {
-        (Method::Static, None) => "certificate".to_owned(),
-        (_, hold) => format!("hold {} s", hold.unwrap_or(rig.settle.rest_hold_s)),
-    };
+    let rest_check = spec
+        .hold_s(rig.settle.rest_hold_s)
+        .map_or_else(|| "certificate".to_owned(), |h| format!("hold {h} s"));
     println!(
         "dragline chart [{}, preset {}, method {}, rest check {rest_check}, {n_threads} thread(s){shard_text}]",
         a.rig.source(),
