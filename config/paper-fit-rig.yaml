@@ -38,6 +38,7 @@ limits:
   ground_z: 0.0                   # m; no bucket point may settle below the ground
   min_hoist_tension_fraction: 0.01  # hoist largest tension below 1 % of the rig weight = slack hoist
   max_payload: 20.0               # kg (a full 1/16-scale bucket of wet sand is about 8 kg) [R]
+  tight_line_load_factor: 3.0    # largest segment load over the rig weight past which the rig is tight-lined [R]
 
 # Settle criterion (docs/model.md §7) and manoeuvre speeds.
 settle:
@@ -49,6 +50,13 @@ settle:
   reel_speed: 0.1524              # m/s (the paper: 0.5 ft in 1 s)
   swing_speed: 0.2                # rad/s
   time_step_safety: 0.8           # dimensionless: RK4 step / its (conservative) stability bound; RK4 went unstable at 1.6 here
+
+# Where the machine measures rope tensions (load pins at the boom-point sheave and the fairlead):
+# `dragline estimate-payload` and the node's payload_estimate fit the payload to these.
+# sigma is the 1-sigma of one measurement (N), used when the caller gives none [R].
+measurements:
+  hoist_tension: {rope: hoist_rope, end: from, sigma: 0.5}   # at the boom point sheave
+  drag_tension: {rope: drag_rope, end: to, sigma: 0.5}       # at the fairlead
 
 # Payload in the bucket (bucket body frame, m): empty by default.
 payload: {mass: 0.0, cg: [0.12, 0.0, 0.0]}   # kg; m, bucket body frame [R]
@@ -138,6 +146,7 @@ ropes:
     ea_static: 88964.432       # N; 20000 lbf [R]
     ea_dynamic_arm: 88964.432  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 1500.0        # N [R] chosen, 1/2 in rope: about 19x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   left_upper_hoist_chain:
     from: hoist_cluster.upper_chain_left
     to: spreader_bar.upper_left
@@ -147,6 +156,7 @@ ropes:
     ea_static: 444822.16       # N; 100000 lbf [R]
     ea_dynamic_arm: 444822.16  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 3/8 in chain: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   right_upper_hoist_chain:
     from: hoist_cluster.upper_chain_right
     to: spreader_bar.upper_right
@@ -156,6 +166,7 @@ ropes:
     ea_static: 444822.16       # N; 100000 lbf [R]
     ea_dynamic_arm: 444822.16  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 3/8 in chain: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   left_lower_hoist_chain:
     from: spreader_bar.lower_left
     to: bucket.trunnion_left
@@ -165,6 +176,7 @@ ropes:
     ea_static: 444822.16       # N; 100000 lbf [R]
     ea_dynamic_arm: 444822.16  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 3/8 in chain: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   right_lower_hoist_chain:
     from: spreader_bar.lower_right
     to: bucket.trunnion_right
@@ -174,6 +186,7 @@ ropes:
     ea_static: 444822.16       # N; 100000 lbf [R]
     ea_dynamic_arm: 444822.16  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 3/8 in chain: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   left_drag_chain:
     from: bucket.drag_hitch_left
     to: drag_cluster.drag_chain_left
@@ -183,6 +196,7 @@ ropes:
     ea_static: 444822.16       # N; 100000 lbf [R]
     ea_dynamic_arm: 444822.16  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 3/8 in chain: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   right_drag_chain:
     from: bucket.drag_hitch_right
     to: drag_cluster.drag_chain_right
@@ -192,6 +206,7 @@ ropes:
     ea_static: 444822.16       # N; 100000 lbf [R]
     ea_dynamic_arm: 444822.16  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 3/8 in chain: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   drag_rope:
     from: drag_cluster.drag_rope
     to: machine.fairlead
@@ -202,6 +217,7 @@ ropes:
     ea_static: 88964.432       # N; 20000 lbf [R]
     ea_dynamic_arm: 88964.432  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 1500.0        # N [R] chosen, 1/2 in rope: about 19x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
   dump_rope:
     from: drag_cluster.dump_rope
     to: bucket.arch
@@ -213,6 +229,7 @@ ropes:
     ea_static: 88964.432       # N; 20000 lbf [R]
     ea_dynamic_arm: 88964.432  # N; = ea_static [R]
     relaxation_time: 0.01     # s [R]
+    rated_load: 750.0        # N [R] chosen, 1/4 in rope: about 10x the empty rig's 77 N, so cycle III's shortest drags (3.7 kN) pass it
 
 # Paper preset of the artificial settling loads [T3], verbatim, converted to SI.
 # Interpretation (the paper does not print the factor units): quadratic 'fluid' damping

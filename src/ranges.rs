@@ -374,6 +374,35 @@ pub const EA_DYNAMIC_ARM: Range = Range {
     zero_off: false,
 };
 
+/// `ropes.<name>.rated_load` (N): the largest tension a segment is rated to carry.
+pub const RATED_LOAD: Range = Range {
+    lo: 1e-3,
+    hi: 1e9,
+    unit: "N",
+    reason: "1 mN is a sewing thread's working load; a dragline's hoist rope is rated near \
+             1e7 N, 1e9 N is past any rope",
+    zero_off: false,
+};
+
+/// `limits.tight_line_load_factor`: largest segment load over the rig weight past which the
+/// rig counts as tight-lined.
+pub const TIGHT_LINE_FACTOR: Range = Range {
+    lo: 1.0,
+    hi: 1e4,
+    unit: "(times the rig weight)",
+    reason: "below 1 a hanging rig would always be tight-lined; 1e4 never is",
+    zero_off: false,
+};
+
+/// `measurements.<name>.sigma` and `--sigma` (N): 1σ of a measured rope tension.
+pub const TENSION_SIGMA: Range = Range {
+    lo: 1e-9,
+    hi: 1e9,
+    unit: "N",
+    reason: "a tension's standard deviation must be positive; 1e9 N is past any rope",
+    zero_off: false,
+};
+
 /// `ropes.<name>.relaxation_time` (s): the Maxwell arm's time constant.
 pub const RELAXATION_TIME: Range = Range {
     lo: 1e-6,

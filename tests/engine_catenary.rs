@@ -70,6 +70,7 @@ fn rope_rig(a: Vec3, b: Vec3, l0_m: f64, n: usize) -> RigSpec {
             ea_static_n: EA_N,
             ea_dynamic_arm_n: EA_N,
             relaxation_time_s: 0.01,
+            rated_load_n: None,
         }],
         presets: vec![ArtificialPreset {
             name: "linear 6/s".into(),
@@ -88,6 +89,7 @@ fn rope_rig(a: Vec3, b: Vec3, l0_m: f64, n: usize) -> RigSpec {
             ground_z_m: -100.0,
             min_hoist_tension_fraction: 0.0,
             max_payload_kg: 0.0,
+            tight_line_load_factor: 3.0,
         },
         settle: SettleSpec {
             rest_speed_m_s: 1e-6,
@@ -101,6 +103,7 @@ fn rope_rig(a: Vec3, b: Vec3, l0_m: f64, n: usize) -> RigSpec {
         },
         payload: Payload::default(),
         bucket: None,
+        measurements: Default::default(),
     }
 }
 

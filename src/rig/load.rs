@@ -178,6 +178,10 @@ pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
         Some(c) => parse_payload(&c.node(), &limits)?,
         None => Payload::default(),
     };
+    let measurements = match root.opt("measurements")? {
+        Some(c) => parse_measurements(&c, &ropes)?,
+        None => Measurements::default(),
+    };
     Ok(RigSpec {
         name,
         gravity_m_s2,
@@ -190,7 +194,65 @@ pub fn parse_rig(text: &str) -> Result<RigSpec, RigError> {
         settle,
         payload,
         bucket,
+        measurements,
     })
+}
+
+/// `measurements: {hoist_tension: {rope, end, sigma}, drag_tension: ...}`: where the machine
+/// measures rope tensions (each optional; `end` is `from` or `to`, `sigma` in N).
+fn parse_measurements(m: &Child, ropes: &[RopeSpec]) -> Result<Measurements, RigError> {
+    let mut out = Measurements::default();
+    for (key, c) in m.node().entries()? {
+        let slot = match key.as_str() {
+            "hoist_tension" => &mut out.hoist_tension,
+            "drag_tension" => &mut out.drag_tension,
+            other => {
+                return Err(RigError::Invalid {
+                    field: c.path.clone(),
+                    problem: format!(
+                        "`{other}` is not a measurement this program reads: give \
+                         `hoist_tension` and/or `drag_tension`"
+                    ),
+                })
+            }
+        };
+        *slot = Some(parse_measuring_point(&c, ropes)?);
+    }
+    Ok(out)
+}
+
+fn parse_measuring_point(c: &Child, ropes: &[RopeSpec]) -> Result<MeasuringPoint, RigError> {
+    let n = c.node();
+    let rope_child = n.req("rope")?;
+    let want = segment_name(rope_child.node().str()?).into_owned();
+    let rope = ropes
+        .iter()
+        .position(|r| r.name == want)
+        .ok_or_else(|| RigError::Invalid {
+            field: rope_child.path.clone(),
+            problem: format!(
+                "names segment `{want}` but the file's ropes are {}",
+                names(ropes.iter().map(|r| r.name.as_str()))
+            ),
+        })?;
+    let end_child = n.req("end")?;
+    let end = match end_child.node().str()? {
+        "from" => SegmentEnd::From,
+        "to" => SegmentEnd::To,
+        other => {
+            return Err(RigError::Invalid {
+                field: end_child.path.clone(),
+                problem: format!(
+                    "is `{other}`; a tension is measured at the segment's `from` or `to` end"
+                ),
+            })
+        }
+    };
+    let sigma_n = match n.opt("sigma")? {
+        Some(s) => Some(s.node().within(&ranges::TENSION_SIGMA)?),
+        None => None,
+    };
+    Ok(MeasuringPoint { rope, end, sigma_n })
 }
 
 fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
@@ -521,6 +583,10 @@ fn parse_ropes(
                 .req("relaxation_time")?
                 .node()
                 .within(&ranges::RELAXATION_TIME)?,
+            rated_load_n: match n.opt("rated_load")? {
+                Some(c) => Some(c.node().within(&ranges::RATED_LOAD)?),
+                None => None,
+            },
         });
     }
     Ok(out)
@@ -809,8 +875,17 @@ fn parse_limits(l: &Child, machine: &MachineSpec) -> Result<Limits, RigError> {
             &ranges::FRACTION,
         )?,
         max_payload_kg: n.opt_within("max_payload", 0.0, &ranges::PAYLOAD_MASS)?,
+        tight_line_load_factor: n.opt_within(
+            "tight_line_load_factor",
+            DEFAULT_TIGHT_LINE_FACTOR,
+            &ranges::TIGHT_LINE_FACTOR,
+        )?,
     })
 }
+
+/// `limits.tight_line_load_factor` when the file gives none: a hanging rig's largest load is
+/// about its weight; three times it is well into the tight line.
+pub const DEFAULT_TIGHT_LINE_FACTOR: f64 = 3.0;
 
 /// The boom azimuth range when the file gives none (rad).
 const FULL_TURN_RAD: [f64; 2] = [-std::f64::consts::PI, std::f64::consts::PI];
@@ -850,6 +925,7 @@ fn parse_line_limits(l: Option<Child>) -> Result<Limits, RigError> {
         ground_z_m: ranges::COORDINATE.lo,
         min_hoist_tension_fraction: 0.0,
         max_payload_kg: 0.0,
+        tight_line_load_factor: DEFAULT_TIGHT_LINE_FACTOR,
     })
 }
 
@@ -979,5 +1055,65 @@ mod tests {
         let ropeless = LINE.replace("\nropes:\n  line:", "\nropes: {}\nunused:\n  line:");
         let e = refused(&ropeless).to_string();
         assert!(e.contains("`ropes` defines no rope"), "{e}");
+    }
+
+    #[test]
+    fn ratings_and_measuring_points_are_read_and_checked() {
+        let rig = reference_rig();
+        let hoist = &rig.ropes[rig.rope_index("hoist_rope").expect("hoist rope")];
+        assert_eq!(hoist.rated_load_n, Some(1500.0));
+        assert_eq!(rig.limits.tight_line_load_factor, 3.0);
+        let m = rig
+            .measurements
+            .drag_tension
+            .as_ref()
+            .expect("drag measuring point");
+        assert_eq!(
+            (rig.ropes[m.rope].name.as_str(), m.end),
+            ("drag_rope", SegmentEnd::To)
+        );
+        assert_eq!(m.sigma_n, Some(0.5));
+        // Optional: a rig without them still loads, with no rating and no measuring point.
+        let bare = REFERENCE_RIG_YAML
+            .lines()
+            .filter(|l| !l.contains("rated_load:") && !l.contains("_tension: {rope"))
+            .collect::<Vec<_>>()
+            .join("\n")
+            .replace("measurements:\n", "");
+        let rig = parse_rig(&bare).expect("a rig without ratings");
+        assert!(rig.ropes.iter().all(|r| r.rated_load_n.is_none()));
+        assert_eq!(rig.measurements, Measurements::default());
+        for (from, to, needle) in [
+            (
+                "rated_load: 1500.0",
+                "rated_load: -5",
+                "`ropes.hoist_rope.rated_load`",
+            ),
+            (
+                "rope: hoist_rope, end: from",
+                "rope: hoist_ropes, end: from",
+                "names segment `hoist_ropes`",
+            ),
+            (
+                "rope: drag_rope, end: to",
+                "rope: drag_rope, end: middle",
+                "is `middle`",
+            ),
+            (
+                "sigma: 0.5}   # at the boom",
+                "sigma: 0}   # at the boom",
+                "`measurements.hoist_tension.sigma`",
+            ),
+            (
+                "  hoist_tension: {",
+                "  hoist_pull: {",
+                "`hoist_pull` is not a measurement",
+            ),
+        ] {
+            let text = REFERENCE_RIG_YAML.replacen(from, to, 1);
+            assert_ne!(text, REFERENCE_RIG_YAML, "{from}");
+            let e = refused(&text).to_string();
+            assert!(e.contains(needle), "{from} -> {to}: {e}");
+        }
     }
 }

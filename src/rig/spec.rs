@@ -113,6 +113,9 @@ pub struct RopeSpec {
     pub ea_dynamic_arm_n: f64,
     /// Relaxation time of the Maxwell arm, C/K_v (s).
     pub relaxation_time_s: f64,
+    /// The largest tension the segment is rated to carry (N), if the rig file gives one:
+    /// `tight_line` reports each load's ratio to it and the margin before it is reached.
+    pub rated_load_n: Option<f64>,
 }
 
 /// One artificial-load law (docs/model.md §6, extended by a mass-proportional linear term and a
@@ -243,6 +246,9 @@ pub struct Limits {
     pub min_hoist_tension_fraction: f64,
     /// Largest payload mass (kg).
     pub max_payload_kg: f64,
+    /// The rig is tight-lined where its largest segment load exceeds this many times its
+    /// weight (dimensionless; `tight_line`, the chart's tight-line region).
+    pub tight_line_load_factor: f64,
 }
 
 /// The settle criterion (docs/model.md §7) and the manoeuvre speeds.
@@ -329,6 +335,36 @@ pub struct RigSpec {
     /// Index of the bucket among `bodies`; `None` on a rig with no bodies (a line between
     /// fixed machine points, docs/rig.md).
     pub bucket: Option<usize>,
+    /// Where the machine measures the hoist and drag rope tensions (load pins, motor
+    /// current), for `payload::estimate`.
+    pub measurements: Measurements,
+}
+
+/// Which end of a segment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SegmentEnd {
+    /// The segment's `from` end.
+    From,
+    /// The segment's `to` end.
+    To,
+}
+
+/// A rope tension the machine measures: the tension of one segment at one of its ends.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuringPoint {
+    /// Index into `RigSpec::ropes`.
+    pub rope: usize,
+    pub end: SegmentEnd,
+    /// 1σ of the measurement (N), used when the caller gives none.
+    pub sigma_n: Option<f64>,
+}
+
+/// The machine's tension measurements, each optional (`measurements:` in a rig file).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Measurements {
+    pub hoist_tension: Option<MeasuringPoint>,
+    pub drag_tension: Option<MeasuringPoint>,
 }
 
 impl RigSpec {
