@@ -9,6 +9,7 @@ pub mod engine;
 pub mod factory;
 pub mod maneuver;
 pub mod method;
+pub mod reachable;
 pub mod rk4;
 pub mod schedule;
 pub mod simulator;
@@ -19,10 +20,10 @@ pub use command_update::{limit_text, CommandUpdate, Rejection};
 pub use engine::SettleEngine;
 pub use factory::{dynamic_relaxation, merged_spec, static_path, EngineFactory};
 pub use method::{Method, UnknownMethod};
+pub use reachable::{unreachable, Unreachable};
 pub use schedule::{Command, CommandError, Knot, Problem, Schedule, UnitHint};
 pub use simulator::{
     find_preset, Equilibrium, Outcome, RestCheck, SettleReport, SimError, Simulator, Transient,
-    Unreachable,
 };
 pub use static_path::StaticPath;
 pub use time_factor::{Phase, TimeFactor};

@@ -3,6 +3,7 @@
 //! warm-started from wherever it is. It reads no clock: wall time is the caller's business.
 
 use super::method::Method;
+use super::reachable::{unreachable, Unreachable};
 use super::rk4::Rk4;
 use super::schedule::{Command, CommandError, Knot, Schedule};
 use super::time_factor::{Phase, TimeFactor};
@@ -85,12 +86,6 @@ pub enum RestCheck {
     /// The settle loop's rest hold (§7): f_T = 0, stepped with the real masses until the rest
     /// criterion has held for `settle.rest_hold_s` (0.1 s simulated in the reference rig).
     Hold,
-}
-
-/// A state the rig should not be left in, found after the settle.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Unreachable {
-    pub reason: String,
 }
 
 /// The answer to a command: what it was, where everything is, how the settle went.
@@ -694,7 +689,7 @@ impl Simulator {
     /// The equilibrium answer for the current command (call after `settle`).
     pub fn equilibrium(&mut self) -> Equilibrium {
         let pose = self.pose();
-        let unreachable = self.check_reachable(&pose);
+        let unreachable = unreachable(&self.rig, &pose);
         Equilibrium {
             command: self.command,
             payload: self.sys.payload,
@@ -702,63 +697,6 @@ impl Simulator {
             report: self.report(),
             unreachable,
         }
-    }
-
-    /// Why the rig cannot take this equilibrium, if it cannot: the bucket below the ground, or
-    /// a slack hoist (docs/model.md §7). A rig with no bodies has neither check.
-    fn check_reachable(&self, pose: &Pose) -> Option<Unreachable> {
-        self.below_ground(pose).or_else(|| self.slack_hoist(pose))
-    }
-
-    /// The bucket's lowest point below `limits.ground_z`, if it is (no bucket: never).
-    fn below_ground(&self, pose: &Pose) -> Option<Unreachable> {
-        let lim = &self.rig.limits;
-        let bucket = &self.rig.bodies[self.rig.bucket?];
-        let b = pose.bucket.as_ref()?;
-        let q = b.quaternion_wxyz;
-        let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-            q[0], q[1], q[2], q[3],
-        ));
-        let low = bucket
-            .points
-            .iter()
-            .map(|p| b.reference_point_m[2] + (r * p.position_m).z)
-            .fold(b.cg_m[2], f64::min);
-        (low < lim.ground_z_m).then(|| Unreachable {
-            reason: format!(
-                "the bucket would settle below the ground (lowest point z = {low:.3} m < {} m): shorten the hoist or drag rope",
-                lim.ground_z_m
-            ),
-        })
-    }
-
-    /// The hoist rope carrying less than `limits.min_hoist_tension_fraction` of the weight, if
-    /// it does (no reeled hoist rope: never).
-    fn slack_hoist(&self, pose: &Pose) -> Option<Unreachable> {
-        let lim = &self.rig.limits;
-        let hoist = self
-            .rig
-            .ropes
-            .iter()
-            .position(|r| {
-                r.length
-                    == crate::rig::RopeLength::Reeled {
-                        reel: crate::rig::Reel::Hoist,
-                    }
-            })
-            .and_then(|i| pose.segments.get(i));
-        if let Some(h) = hoist {
-            let min = lim.min_hoist_tension_fraction * pose.balance.total_weight_n;
-            if h.tension_max_n < min {
-                return Some(Unreachable {
-                    reason: format!(
-                        "the hoist rope would be slack (largest tension {:.3} N < {:.3} N): the drag rope carries the bucket; shorten the hoist rope",
-                        h.tension_max_n, min
-                    ),
-                });
-            }
-        }
-        None
     }
 
     /// A light snapshot of the current state.
