@@ -28,9 +28,6 @@ const INVERSE_ITERATIONS: usize = 100;
 /// The inverse iteration stops once the Rayleigh quotient changes by less than this fraction.
 const EIGENVALUE_SETTLED: f64 = 1e-10;
 
-/// A split within this distance of a stop (m) is taken as resting on it.
-const AT_STOP_M: f64 = 1e-9;
-
 /// The verdict on one configuration.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Certificate {
@@ -88,15 +85,7 @@ pub fn tangent(sys: &System, drive: &Drive, y: &[f64]) -> Result<Tangent, Static
     check_guess(sys, y)?;
     let free = Equations::new(sys, drive);
     let cfg = free.read(y);
-    let held: Vec<Option<f64>> = sys
-        .sheaves
-        .iter()
-        .zip(&cfg.sheave_split_m)
-        .map(|(sh, &u)| {
-            let (lo, hi) = sh.stops();
-            (u <= lo + AT_STOP_M || u >= hi - AT_STOP_M).then(|| u.clamp(lo, hi))
-        })
-        .collect();
+    let held = free.resting_splits(&cfg);
     let eq = free.clone().holding(&held);
     let l = eq.layout;
     let mut jac = BlockMatrix::zeros(l);

@@ -16,6 +16,9 @@ use crate::model::rope::{End, LengthSource, Strand};
 use crate::model::{Drive, System, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, UnitQuaternion};
 
+/// A split within this distance of a stop (m) is taken as resting on it.
+const AT_STOP_M: f64 = 1e-9;
+
 /// A configuration of the rig: the unknowns of the static problem, at rest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
@@ -167,6 +170,20 @@ impl<'a> Equations<'a> {
         self
     }
 
+    /// Per sheave, the stop its split rests on in `cfg` (m), if it rests on one: the splits
+    /// to hold (`holding`) for the tangent problem there.
+    pub fn resting_splits(&self, cfg: &Config) -> Vec<Option<f64>> {
+        self.sys
+            .sheaves
+            .iter()
+            .zip(&cfg.sheave_split_m)
+            .map(|(sh, &u)| {
+                let (lo, hi) = sh.stops();
+                (u <= lo + AT_STOP_M || u >= hi - AT_STOP_M).then(|| u.clamp(lo, hi))
+            })
+            .collect()
+    }
+
     /// The configuration held in a state vector (velocities and tension states are ignored).
     pub fn read(&self, y: &[f64]) -> Config {
         let sys = self.sys;
@@ -286,6 +303,59 @@ impl<'a> Equations<'a> {
                 }
             }
         }
+    }
+
+    /// First-order rates of every element tension (N per unit of a parameter), strand by
+    /// strand in the system's order, for a move `dz` of the unknowns and rates of the free
+    /// hoist and drag lengths: dT = c·K_s·d̂·(δq − δp) − (T/L_e + c·K_s)·δL_e for a taut
+    /// element (the derivative `evaluate`'s Jacobian uses), 0 for a slack one. Exact, where a
+    /// difference of tensions would count a chain link's stretch by the square of a sideways
+    /// move (times 10⁷ N/m).
+    pub fn tension_rates(
+        &self,
+        cfg: &Config,
+        dz: &[f64],
+        hoist_rate: f64,
+        drag_rate: f64,
+    ) -> Vec<Vec<f64>> {
+        let l = self.layout;
+        let at = |o: usize| Vec3::new(dz[o], dz[o + 1], dz[o + 2]);
+        let moved = |n: &Node| match *n {
+            Node::Machine { .. } => Vec3::zeros(),
+            Node::Bead { bead, .. } => at(l.bead(bead)),
+            Node::Body { body, arm, .. } => at(l.body(body)) + at(l.body(body) + 3).cross(&arm),
+        };
+        self.sys
+            .strands
+            .iter()
+            .map(|s| {
+                let len = self.strand_length(s, cfg);
+                let ne = s.elements() as f64;
+                let le = len.l0_m / ne;
+                let reeled = match s.length {
+                    LengthSource::Hoist => hoist_rate,
+                    LengthSource::Drag => drag_rate,
+                    _ => 0.0,
+                };
+                let split = len.split.map_or(0.0, |(k, sign)| sign * dz[l.sheave(k)]);
+                let dle = (reeled + split) / ne;
+                let ks = self.stiffness_factor * s.material.ea_static_n / le;
+                let nodes = self.nodes(s, cfg);
+                nodes
+                    .windows(2)
+                    .map(|w| {
+                        let d = w[1].position() - w[0].position();
+                        let len_m = d.norm().max(1e-12);
+                        let ext = len_m - le;
+                        if ext <= 0.0 {
+                            return 0.0;
+                        }
+                        let t = ks * ext;
+                        ks * d.dot(&(moved(&w[1]) - moved(&w[0]))) / len_m - (t / le + ks) * dle
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     fn end_node(&self, e: &End, cfg: &Config) -> Node {

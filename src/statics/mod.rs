@@ -11,6 +11,8 @@
 //!   solver places every strand's beads on it after each step.
 //! - `relax`: dynamic relaxation in fictitious time (mass-scaled, kinetic or viscous damping),
 //!   for comparison with the solver.
+//! - `sensitivity`: the rates of an equilibrium with respect to a reeled length or the payload,
+//!   from its own Jacobian (the tangent of the solution path).
 //! - `certificate`: `certify`, the rest certificate of a configuration: residual within the
 //!   rest tolerance and the reduced tangent stiffness positive definite (a stable equilibrium).
 //! - `solver`: `solve` (Newton from a guess such as a settled state or a previous equilibrium,
@@ -31,6 +33,7 @@ pub mod equations;
 pub mod linear;
 pub mod matrix;
 pub mod relax;
+pub mod sensitivity;
 pub mod solver;
 pub mod strand;
 
@@ -40,6 +43,9 @@ pub use linear::{Factors, Structure};
 pub use matrix::{BlockMatrix, Layout, Sink};
 pub use relax::{
     relax, relax_cold, relax_then_solve, Damping, Placement, RelaxOptions, Relaxation,
+};
+pub use sensitivity::{
+    element_tensions, segment_tensions, sensitivities, Parameter, SegmentTension, Sensitivity,
 };
 pub use solver::{
     solve, solve_cold, Phases, StaticError, StaticOptions, StaticSolution, SOFT_STIFFNESS_FACTORS,

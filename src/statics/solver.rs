@@ -159,6 +159,11 @@ pub enum StaticError {
     GuessLength { expected: usize, found: usize },
     #[error("the guess is not finite (state index {index})")]
     NonFiniteGuess { index: usize },
+    #[error(
+        "the Jacobian is singular at this state (a body or bead held by no taut element): \
+         its rates cannot be found"
+    )]
+    Singular,
 }
 
 /// The state of one solve: where it is, what it has spent, the best it has seen.
