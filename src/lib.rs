@@ -16,6 +16,7 @@ pub mod ranges;
 pub mod rig;
 pub mod settle;
 pub mod statics;
+pub mod tight_line;
 pub mod units;
 pub mod wall;
 
