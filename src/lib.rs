@@ -12,6 +12,7 @@ pub mod catenary;
 pub mod chart;
 pub mod measured;
 pub mod model;
+pub mod payload;
 pub mod ranges;
 pub mod rig;
 pub mod settle;
