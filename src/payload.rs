@@ -10,9 +10,10 @@
 //! bucket's x is fitted too when the data determine it to within [`CG_DETERMINED`] of the
 //! bucket's radius.
 
+use crate::model::unreachable;
 use crate::model::System;
 use crate::rig::{MeasuringPoint, Payload, RigSpec, SegmentEnd};
-use crate::settle::{unreachable, Command};
+use crate::settle::Command;
 use crate::statics::{
     element_tensions, segment_tensions, sensitivities, solve, solve_cold, Equations, Parameter,
     SegmentTension, StaticOptions,

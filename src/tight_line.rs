@@ -10,9 +10,8 @@
 //!   on the tangent, steps sized by the predicted distance to the rating, the crossing found
 //!   by safeguarded Newton steps to within [`MarginOptions::ratio_tolerance`].
 
-use crate::model::{Drive, System};
+use crate::model::{unreachable, Drive, System};
 use crate::rig::{Reel, RigSpec};
-use crate::settle::unreachable;
 use crate::statics::{
     element_tensions, segment_tensions, sensitivities, solve, Equations, Parameter, Sensitivity,
     StaticError, StaticOptions,

@@ -9,18 +9,17 @@ pub mod engine;
 pub mod factory;
 pub mod maneuver;
 pub mod method;
-pub mod reachable;
 pub mod rk4;
 pub mod schedule;
 pub mod simulator;
 pub mod static_path;
 pub mod time_factor;
 
+pub use crate::model::{unreachable, Unreachable};
 pub use command_update::{limit_text, CommandUpdate, Rejection};
 pub use engine::SettleEngine;
 pub use factory::{dynamic_relaxation, merged_spec, static_path, EngineFactory};
 pub use method::{Method, UnknownMethod};
-pub use reachable::{unreachable, Unreachable};
 pub use schedule::{Command, CommandError, Knot, Problem, Schedule, UnitHint};
 pub use simulator::{
     find_preset, Equilibrium, Outcome, RestCheck, SettleReport, SimError, Simulator, Transient,

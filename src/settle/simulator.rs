@@ -3,16 +3,17 @@
 //! warm-started from wherever it is. It reads no clock: wall time is the caller's business.
 
 use super::method::Method;
-use super::reachable::{unreachable, Unreachable};
 use super::rk4::Rk4;
 use super::schedule::{Command, CommandError, Knot, Schedule};
 use super::time_factor::{Phase, TimeFactor};
 use crate::model::initial::slack_state;
 use crate::model::{
-    step_bound, Drive, Limiter, Motion, Pose, Scratch, StepBound, StepScratch, System, TimeStep,
+    step_bound, unreachable, Drive, Limiter, Motion, Pose, Scratch, StepBound, StepScratch, System,
+    TimeStep, Unreachable,
 };
 use crate::ranges::{OutOfRange, MAX_STEPS, MIN_TIME_STEP_S};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
+use crate::tight_line::{assess, TightLine};
 use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
 use serde::Serialize;
 
@@ -98,6 +99,9 @@ pub struct Equilibrium {
     /// Set when the settled state is one the rig cannot really take (bucket below ground,
     /// slack hoist): the command is to be refused.
     pub unreachable: Option<Unreachable>,
+    /// The loads against the rig's ratings and weight, with their rates (`tight_line::assess`),
+    /// when the settle converged; `None` otherwise, or if the Jacobian is singular there.
+    pub tight_line: Option<TightLine>,
 }
 
 /// A light snapshot while settling, for `~/transient` and time histories.
@@ -690,12 +694,18 @@ impl Simulator {
     pub fn equilibrium(&mut self) -> Equilibrium {
         let pose = self.pose();
         let unreachable = unreachable(&self.rig, &pose);
+        let report = self.report();
+        let tight_line = report
+            .converged
+            .then(|| assess(&self.rig, &self.sys, &self.drive(self.t_s, 0.0), &self.y).ok())
+            .flatten();
         Equilibrium {
             command: self.command,
             payload: self.sys.payload,
             pose,
-            report: self.report(),
+            report,
             unreachable,
+            tight_line,
         }
     }
 

@@ -1,7 +1,7 @@
 //! Whether the rig can really take a settled state (docs/model.md §7): the bucket above the
 //! ground and the hoist rope taut. A state that fails is an answer to refuse, not to publish.
 
-use crate::model::Pose;
+use super::Pose;
 use crate::rig::{Reel, RigSpec, RopeLength};
 use serde::Serialize;
 
