@@ -1,9 +1,11 @@
 //! One command's answer from a cold start, under a wall-clock budget: what `dragline settle`
 //! prints and the Python package's `settle` returns, from one place so they cannot disagree.
 
+use crate::model::System;
 use crate::rig::{ArtificialPreset, RigSpec};
 use crate::settle::{Command, Equilibrium, Method, RestCheck, SimError, Simulator};
 use crate::statics::StaticOptions;
+use crate::tight_line::{margins, MarginOptions, Margins, Rated};
 use crate::wall::WallBudget;
 
 /// How an answer ended.
@@ -13,6 +15,8 @@ pub enum Verdict {
     Converged,
     /// At rest, but the rig cannot take it (bucket below the ground, slack hoist): the reason.
     Unreachable(String),
+    /// At rest, but a segment carries more than its rated load: which, how much, the rating.
+    OverRating(String),
     /// Not at rest: what the settle reached, in one line.
     NotConverged(String),
 }
@@ -23,6 +27,7 @@ impl Verdict {
         match self {
             Verdict::Converged => "converged",
             Verdict::Unreachable(_) => "unreachable",
+            Verdict::OverRating(_) => "over_rating",
             Verdict::NotConverged(_) => "not_converged",
         }
     }
@@ -39,6 +44,45 @@ pub fn settle(
     max_wall_s: f64,
     progress: &dyn Fn(f64),
 ) -> Result<Equilibrium, SimError> {
+    settle_simulator(rig, preset, cmd, method, max_wall_s, progress).map(|(eq, _)| eq)
+}
+
+/// [`settle`], and the margins to the ratings (`tight_line::margins`) from the answer when it
+/// converged to a state the rig can take. The margins' wall time is not in the report's.
+pub fn settle_with_margins(
+    rig: RigSpec,
+    preset: ArtificialPreset,
+    cmd: &Command,
+    method: Method,
+    max_wall_s: f64,
+    progress: &dyn Fn(f64),
+) -> Result<(Equilibrium, Option<Margins>), SimError> {
+    let (eq, sim) = settle_simulator(rig, preset, cmd, method, max_wall_s, progress)?;
+    let margins = (eq.report.converged && eq.unreachable.is_none()).then(|| {
+        let sys = System::new(sim.rig(), None);
+        let mut sys = sys;
+        sys.set_payload(&eq.payload, sim.rig());
+        let c = &eq.command;
+        margins(
+            sim.rig(),
+            &sys,
+            (c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad),
+            sim.state(),
+            &MarginOptions::default(),
+        )
+    });
+    Ok((eq, margins))
+}
+
+/// [`settle`], keeping the simulator.
+fn settle_simulator(
+    rig: RigSpec,
+    preset: ArtificialPreset,
+    cmd: &Command,
+    method: Method,
+    max_wall_s: f64,
+    progress: &dyn Fn(f64),
+) -> Result<(Equilibrium, Simulator), SimError> {
     let budget = WallBudget::start(max_wall_s);
     let mut sim = Simulator::new(rig, preset, cmd)?;
     let tick = |t_s: f64| {
@@ -54,7 +98,7 @@ pub fn settle(
     let mut eq = sim.equilibrium();
     eq.report.stopped();
     eq.report.wall_time_s = budget.elapsed_s();
-    Ok(eq)
+    Ok((eq, sim))
 }
 
 /// How `eq` ended, worded.
@@ -67,7 +111,18 @@ pub fn verdict(eq: &Equilibrium) -> Verdict {
         ))
     } else if let Some(u) = &eq.unreachable {
         Verdict::Unreachable(format!("command refused: {}", u.reason))
+    } else if let Some(over) = eq.tight_line.as_ref().and_then(|t| t.over_rating()) {
+        Verdict::OverRating(format!("command refused: {}", over_rating_text(over)))
     } else {
         Verdict::Converged
     }
+}
+
+/// What a segment past its rating says: which, its load, its rating and what to do.
+pub fn over_rating_text(r: &Rated) -> String {
+    format!(
+        "the {} would carry {:.1} N, past its rated load of {} N (ratio {:.2}): lengthen the \
+         drag or the hoist rope",
+        r.segment, r.load_n, r.rated_load_n, r.ratio
+    )
 }

@@ -138,6 +138,39 @@ pub fn assess(
     })
 }
 
+/// What to do with a command whose equilibrium puts a segment past its rating.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OverRating {
+    /// Refuse it, as an unreachable one (the default).
+    #[default]
+    Refuse,
+    /// Accept it, with a warning.
+    Warn,
+}
+
+impl OverRating {
+    pub const ALL: [OverRating; 2] = [OverRating::Refuse, OverRating::Warn];
+
+    /// `refuse` or `warn`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            OverRating::Refuse => "refuse",
+            OverRating::Warn => "warn",
+        }
+    }
+}
+
+impl std::str::FromStr for OverRating {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        OverRating::ALL
+            .into_iter()
+            .find(|p| p.as_str() == s)
+            .ok_or_else(|| format!("`{s}` is not a policy: give `refuse` or `warn`"))
+    }
+}
+
 /// The rating of the segment named `name`, if the rig file gives one.
 fn rated_load(rig: &RigSpec, name: &str) -> Option<f64> {
     rig.ropes

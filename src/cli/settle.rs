@@ -10,6 +10,7 @@ use dragline::model::{BodyPose, Pose};
 use dragline::ranges::{show, DEFAULT_MAX_WALL_S, MAX_STEPS, MAX_WALL};
 use dragline::rig::{ArtificialPreset, Reel, RigSpec};
 use dragline::settle::{Command, Equilibrium, Method, Outcome};
+use dragline::tight_line::{Margin, MarginEnd, Margins, OverRating};
 use serde::Serialize;
 
 #[derive(Debug, Args)]
@@ -39,6 +40,17 @@ pub struct SettleArgs {
     /// converged, over budget [node: settle.max_wall].
     #[arg(long, value_name = "S", default_value_t = DEFAULT_MAX_WALL_S)]
     pub max_wall: f64,
+    /// `refuse` (the default): an equilibrium that puts a segment past its rated load is
+    /// refused (exit 3), naming the segment; `warn`: it is reported with a warning [node:
+    /// over_rating].
+    #[arg(long, value_name = "POLICY", value_parser = over_rating_parser(), default_value = "refuse")]
+    pub over_rating: OverRating,
+}
+
+fn over_rating_parser() -> impl clap::builder::TypedValueParser<Value = OverRating> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(OverRating::ALL.map(OverRating::as_str))
+        .try_map(|name| name.parse::<OverRating>())
 }
 
 /// The JSON document `dragline settle --json` prints.
@@ -51,6 +63,9 @@ pub struct SettleOutput<'a> {
     pub status: &'static str,
     pub message: Option<String>,
     pub equilibrium: &'a Equilibrium,
+    /// How far each reeled rope can be reeled in before a segment reaches its rating
+    /// (continuation from the answer); null when the answer is not a state the rig can take.
+    pub margins: Option<&'a Margins>,
 }
 
 /// Settle one command from a cold start, a spinner with the simulated time on a terminal.
@@ -60,10 +75,10 @@ fn solve(
     cmd: &Command,
     method: Method,
     max_wall_s: f64,
-) -> Result<Equilibrium, Failure> {
+) -> Result<(Equilibrium, Option<Margins>), Failure> {
     let progress = Progress::spinner("settle {spinner} {msg}  wall {elapsed}");
     let tick = |t_s: f64| progress.message(format!("{t_s:.2} s simulated"));
-    let eq = answer::settle(rig, preset, cmd, method, max_wall_s, &tick)
+    let eq = answer::settle_with_margins(rig, preset, cmd, method, max_wall_s, &tick)
         .map_err(|e| Failure::input(e.to_string()));
     progress.clear();
     eq
@@ -116,7 +131,7 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
     let max_wall_s = checked("max-wall", a.max_wall, MAX_WALL)?;
     let rig_name = rig.name.clone();
     let reels = rig.reels(Reel::Hoist) || rig.reels(Reel::Drag);
-    let eq = solve(rig, preset, &cmd, a.method, max_wall_s)?;
+    let (eq, margins) = solve(rig, preset, &cmd, a.method, max_wall_s)?;
     let verdict = answer::verdict(&eq);
     let (message, failure) = match &verdict {
         Verdict::NotConverged(m) => {
@@ -133,6 +148,14 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
             (Some(m.clone()), Some(Failure::not_converged(m)))
         }
         Verdict::Unreachable(m) => (Some(m.clone()), Some(Failure::refused(m.clone()))),
+        Verdict::OverRating(m) if a.over_rating == OverRating::Refuse => {
+            (Some(m.clone()), Some(Failure::refused(m.clone())))
+        }
+        Verdict::OverRating(m) => {
+            let m = m.replacen("command refused: ", "warning (--over-rating warn): ", 1);
+            eprintln!("{m}");
+            (Some(m), None)
+        }
         Verdict::Converged => (None, None),
     };
     let status = verdict.status();
@@ -144,11 +167,13 @@ pub fn run(a: &SettleArgs) -> Result<(), Failure> {
             status,
             message,
             equilibrium: &eq,
+            margins: margins.as_ref(),
         };
         let text = serde_json::to_string_pretty(&out).map_err(|e| Failure::other(e.to_string()))?;
         println!("{text}");
-    } else if failure.is_none() || status == "not_converged" {
+    } else if failure.is_none() || matches!(status, "not_converged" | "over_rating") {
         print_human(&a.rig.source(), &eq, reels);
+        print_ratings(&eq, margins.as_ref());
     }
     match failure {
         Some(f) => Err(f),
@@ -300,4 +325,72 @@ fn print_bodies_and_ropes(p: &Pose) {
         "balance: weight {:.4} N; vertical pull - weight = {:.2e} of weight, horizontal pull = {:.2e} of weight",
         p.balance.total_weight_n, p.balance.vertical_error, p.balance.horizontal_error
     );
+}
+
+/// Each segment's load against its rating with the load's rates, the tight-line measure, and
+/// the margins to the ratings.
+fn print_ratings(eq: &Equilibrium, margins: Option<&Margins>) {
+    let Some(t) = &eq.tight_line else { return };
+    println!(
+        "loads:   {:<24} {:>10} {:>10} {:>7} {:>15} {:>15}",
+        "segment", "load (N)", "rated (N)", "ratio", "dT/dhoist (N/m)", "dT/ddrag (N/m)"
+    );
+    for s in &t.segments {
+        let rated = s
+            .rated_load_n
+            .map_or_else(|| "-".to_owned(), |r| format!("{r:.1}"));
+        let ratio = s
+            .ratio
+            .map_or_else(|| "-".to_owned(), |r| format!("{r:.3}"));
+        println!(
+            "         {:<24} {:10.4} {:>10} {:>7} {:15.4} {:15.4}",
+            s.name, s.load_n, rated, ratio, s.rate_hoist_n_per_m, s.rate_drag_n_per_m
+        );
+    }
+    println!(
+        "tight:   largest load {:.4} N in {} = {:.3} x the weight {:.4} N ({}; tight-lined from {} x); d/dhoist {:.4} N/m, d/ddrag {:.4} N/m",
+        t.largest_load_n,
+        t.largest_segment,
+        t.load_factor,
+        t.weight_n,
+        if t.tight { "TIGHT-LINED" } else { "not tight-lined" },
+        t.tight_line_load_factor,
+        t.largest_rate_hoist_n_per_m,
+        t.largest_rate_drag_n_per_m
+    );
+    if let Some(over) = t.over_rating() {
+        println!("OVER RATING: {}", answer::over_rating_text(over));
+    }
+    if let Some(m) = margins {
+        for margin in [&m.drag, &m.hoist] {
+            println!("margin:  {}", margin_text(margin));
+        }
+    }
+}
+
+/// One margin in words.
+fn margin_text(m: &Margin) -> String {
+    let rope = m.reel.word();
+    let seg = m.segment.as_deref().unwrap_or("?");
+    match m.end {
+        MarginEnd::Rating => format!(
+            "the {rope} can be reeled in {:.4} m (to {:.4} m) before {seg} reaches its rated load",
+            m.margin_m, m.to_length_m
+        ),
+        MarginEnd::OverNow => format!("{rope}: {seg} is past its rated load already"),
+        MarginEnd::Limit => format!(
+            "the {rope} can be reeled in {:.4} m to its limit ({:.4} m) with no segment reaching its rating",
+            m.margin_m, m.to_length_m
+        ),
+        MarginEnd::Unreachable | MarginEnd::NotSolved => format!(
+            "the {rope} can be reeled in {:.4} m (to {:.4} m) with no segment reaching its rating; then {}",
+            m.margin_m,
+            m.to_length_m,
+            m.reason.as_deref().unwrap_or("the search stopped")
+        ),
+        MarginEnd::Unrated => format!(
+            "{rope}: no margin ({})",
+            m.reason.as_deref().unwrap_or("no rating")
+        ),
+    }
 }

@@ -240,7 +240,9 @@ fn settle(
     let verdict = answer::verdict(&eq);
     let message = match &verdict {
         answer::Verdict::Converged => None,
-        answer::Verdict::Unreachable(m) | answer::Verdict::NotConverged(m) => Some(m.clone()),
+        answer::Verdict::Unreachable(m)
+        | answer::Verdict::OverRating(m)
+        | answer::Verdict::NotConverged(m) => Some(m.clone()),
     };
     let doc = serde_json::json!({
         "schema": "dragline-settle/1",
