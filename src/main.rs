@@ -17,6 +17,8 @@ struct Cli {
 enum Cmd {
     /// Settle one command and print the equilibrium: bucket pose, carry angle, rope tensions.
     Settle(cli::settle::SettleArgs),
+    /// The payload in the bucket from measured hoist and drag rope tensions, with 1 sigma.
+    EstimatePayload(cli::estimate_payload::EstimatePayloadArgs),
     /// Run a manoeuvre and write its time history (CSV).
     Maneuver(cli::maneuver::ManeuverArgs),
     /// Static pose chart over hoist and drag lengths: CSV, JSON and pictures (SVG, PNG).
@@ -84,6 +86,7 @@ fn main() -> ExitCode {
     }
     match args.command {
         Some(Cmd::Settle(a)) => cli::exit(cli::settle::run(&a)),
+        Some(Cmd::EstimatePayload(a)) => cli::exit(cli::estimate_payload::run(&a)),
         Some(Cmd::Maneuver(a)) => cli::exit(cli::maneuver::run(&a)),
         Some(Cmd::Chart(a)) => cli::exit(cli::chart::run(&a)),
         Some(Cmd::ChartMerge(a)) => cli::exit(cli::chart::run_merge(&a)),

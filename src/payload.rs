@@ -329,9 +329,13 @@ pub fn estimate(
     if mass_sigma_kg.is_nan() || mass_sigma_kg > range {
         return Err(EstimateError::NotDetermined(format!(
             "the data determine the mass only to ±{mass_sigma_kg:.3} kg (1σ), more than the \
-             rig's largest payload ({} kg): the measured tensions barely change with the \
-             payload at this command; measure with a smaller sigma or at a hanging pose",
-            rig.limits.max_payload_kg
+             rig's largest payload ({} kg): the tensions change by {:.3} N (hoist) and {:.3} N \
+             (drag) per kg here against a sigma of {} N; measure more precisely, or at a pose \
+             where the bucket hangs",
+            rig.limits.max_payload_kg,
+            j[(0, 0)],
+            j[(1, 0)],
+            fit.points[0].1
         )));
     }
     let residual_n = (DVector::from_row_slice(&fit.measured) - &t).norm();

@@ -5,6 +5,7 @@ pub mod calibrate;
 pub mod chart;
 pub mod client;
 pub mod common;
+pub mod estimate_payload;
 pub mod maneuver;
 pub mod plot_maneuver;
 pub mod progress;
