@@ -107,7 +107,11 @@ fn three_cycle_chart_writes_csv_json_svg_png() {
         "hoist_rope_sagging",
     ];
     assert_eq!(&head[..first.len()], &first);
-    assert_eq!(head.len(), 14 + 9 * 5 + 2, "9 segments of 5 columns");
+    assert_eq!(
+        head.len(),
+        14 + 9 * 6 + 6 + 2,
+        "9 segments of 6 columns, 6 tight-line columns"
+    );
     assert_eq!(rows.len(), 51);
     // Sweep order: cycle by cycle, drag ascending.
     assert_eq!(num(&rows[0], "hoist_m"), 9.4488);

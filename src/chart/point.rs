@@ -44,6 +44,9 @@ pub struct SegmentPoint {
     pub slack: bool,
     /// The lowest tension is below the segment's own weight (it hangs rather than pulls).
     pub sagging: bool,
+    /// Largest tension over the segment's rated load (NaN: no rating, or no equilibrium).
+    #[serde(deserialize_with = "nulls::number")]
+    pub load_ratio: f64,
 }
 
 /// The equilibrium at one hoist and drag length.
@@ -79,6 +82,20 @@ pub struct ChartPoint {
     pub yaw_deg: f64,
     /// Every segment, in the rig's order.
     pub segments: Vec<SegmentPoint>,
+    /// Largest segment load over the rig weight (NaN where the point did not converge).
+    #[serde(deserialize_with = "nulls::number")]
+    pub load_factor: f64,
+    /// Whether `load_factor` is at least the rig's `limits.tight_line_load_factor`.
+    pub tight_line: bool,
+    /// The rated segment nearest its rating, and its load over the rating (NaN: none rated).
+    pub highest_ratio_segment: Option<String>,
+    #[serde(deserialize_with = "nulls::number")]
+    pub highest_ratio: f64,
+    /// Rates of the largest load with respect to the commanded hoist and drag lengths (N/m).
+    #[serde(deserialize_with = "nulls::number")]
+    pub largest_rate_hoist_n_per_m: f64,
+    #[serde(deserialize_with = "nulls::number")]
+    pub largest_rate_drag_n_per_m: f64,
     /// Largest net force on any mass at the end, relative to the rig weight.
     #[serde(deserialize_with = "nulls::number")]
     pub force_residual: f64,
@@ -108,6 +125,13 @@ impl ChartPoint {
             (Status::Converged, None)
         };
         let b = &eq.pose.bucket_or_nan();
+        let t = eq.tight_line.as_ref();
+        let ratio_of = |name: &str| {
+            t.and_then(|t| t.segments.iter().find(|s| s.name == name))
+                .and_then(|s| s.ratio)
+                .unwrap_or(f64::NAN)
+        };
+        let highest = t.and_then(|t| t.highest_ratio.as_ref());
         ChartPoint {
             hoist_m: eq.command.hoist_length_m,
             drag_m: eq.command.drag_length_m,
@@ -131,8 +155,15 @@ impl ChartPoint {
                     tension_max_n: s.tension_max_n,
                     slack: s.slack,
                     sagging: s.sagging,
+                    load_ratio: ratio_of(&s.name),
                 })
                 .collect(),
+            load_factor: t.map_or(f64::NAN, |t| t.load_factor),
+            tight_line: t.is_some_and(|t| t.tight),
+            highest_ratio_segment: highest.map(|h| h.segment.clone()),
+            highest_ratio: highest.map_or(f64::NAN, |h| h.ratio),
+            largest_rate_hoist_n_per_m: t.map_or(f64::NAN, |t| t.largest_rate_hoist_n_per_m),
+            largest_rate_drag_n_per_m: t.map_or(f64::NAN, |t| t.largest_rate_drag_n_per_m),
             force_residual: r.motion.force_residual,
             method: r.method,
             static_iterations: r.static_iterations,

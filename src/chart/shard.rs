@@ -240,6 +240,7 @@ mod tests {
                 .map(|&h| Cycle {
                     hoist_m: h,
                     points: Vec::new(),
+                    rating_crossings: Vec::new(),
                 })
                 .collect(),
         }

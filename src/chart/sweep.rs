@@ -1,11 +1,13 @@
 //! The sweep: one warm-started `Simulator` per hoist length, the hoist lengths in parallel.
 
 use super::nulls;
-use super::point::ChartPoint;
+use super::point::{ChartPoint, Status};
+use crate::model::System;
 use crate::ranges::DEFAULT_MAX_WALL_S;
-use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
+use crate::rig::{ArtificialPreset, Payload, Reel, RigSpec, SettleSpec};
 use crate::settle::{Command, CommandError, Method, RestCheck, SimError, Simulator};
-use crate::statics::StaticOptions;
+use crate::statics::{solve, StaticOptions};
+use crate::tight_line::{margin, MarginEnd, MarginOptions};
 use crate::units::FT;
 use crate::wall::WallBudget;
 use rayon::prelude::*;
@@ -75,11 +77,30 @@ pub struct MachinePoint {
     pub position_m: [f64; 3],
 }
 
+/// Where a cycle's highest load ratio crosses 1 between two of its points: the rating contour
+/// (`tight_line::margin` from the point under the rating).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RatingCrossing {
+    /// Commanded drag length at the crossing (m).
+    #[serde(deserialize_with = "nulls::number")]
+    pub drag_m: f64,
+    /// The segment that reaches its rating there.
+    pub segment: String,
+    /// Bucket CG (world, m) and carry angle (deg) there.
+    #[serde(deserialize_with = "nulls::numbers3")]
+    pub bucket_cg_m: [f64; 3],
+    #[serde(deserialize_with = "nulls::number")]
+    pub carry_angle_deg: f64,
+}
+
 /// The points of one hoist length, in sweep order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cycle {
     pub hoist_m: f64,
     pub points: Vec<ChartPoint>,
+    /// Where the cycle passes a segment's rating, in sweep order.
+    #[serde(default)]
+    pub rating_crossings: Vec<RatingCrossing>,
 }
 
 /// A pose chart.
@@ -184,6 +205,8 @@ fn cycle(
         Some(_) => RestCheck::Hold,
     };
     let mut points = Vec::with_capacity(spec.drag_m.len());
+    let mut crossings = Vec::new();
+    let mut contour = Contour::new(rig, &sim, hoist_m, spec.azimuth_rad);
     for (k, &d) in spec.drag_m.iter().enumerate() {
         if k > 0 {
             let cmd = command(spec, hoist_m, d);
@@ -202,10 +225,78 @@ fn cycle(
         let mut eq = sim.equilibrium();
         eq.report.stopped();
         let p = ChartPoint::from_equilibrium(&eq);
+        crossings.extend(contour.next(&p, sim.state()));
         done(&p);
         points.push(p);
     }
-    Ok(Cycle { hoist_m, points })
+    Ok(Cycle {
+        hoist_m,
+        points,
+        rating_crossings: crossings,
+    })
+}
+
+/// The rating contour along one cycle: between two converged points whose highest ratios lie
+/// either side of 1, the crossing by continuation from the one under the rating, reeling the
+/// drag in (so a crossing is found where the ratio rises as the drag shortens, the tight line).
+struct Contour<'a> {
+    rig: &'a RigSpec,
+    sys: System,
+    hoist_m: f64,
+    azimuth_rad: f64,
+    /// The last converged point: drag (m), highest ratio, state.
+    last: Option<(f64, f64, Vec<f64>)>,
+}
+
+impl<'a> Contour<'a> {
+    fn new(rig: &'a RigSpec, sim: &Simulator, hoist_m: f64, azimuth_rad: f64) -> Contour<'a> {
+        let mut sys = System::new(rig, None);
+        sys.set_payload(&sim.payload(), rig);
+        Contour {
+            rig,
+            sys,
+            hoist_m,
+            azimuth_rad,
+            last: None,
+        }
+    }
+
+    /// The crossing between the last converged point and `p` (state `y`), if there is one.
+    fn next(&mut self, p: &ChartPoint, y: &[f64]) -> Option<RatingCrossing> {
+        if p.status != Status::Converged || !p.highest_ratio.is_finite() {
+            return None;
+        }
+        let here = (p.drag_m, p.highest_ratio, y.to_vec());
+        let last = self.last.replace(here.clone())?;
+        let (under, over) = match (last.1 < 1.0, here.1 < 1.0) {
+            (true, false) => (last, here),
+            (false, true) => (here, last),
+            _ => return None,
+        };
+        if under.0 <= over.0 {
+            return None;
+        }
+        let m = margin(
+            self.rig,
+            &self.sys,
+            (self.hoist_m, under.0, self.azimuth_rad),
+            &under.2,
+            Reel::Drag,
+            &MarginOptions::default(),
+        );
+        if m.end != MarginEnd::Rating || m.to_length_m < over.0 {
+            return None;
+        }
+        let drive = self.sys.held(self.hoist_m, m.to_length_m, self.azimuth_rad);
+        let sol = solve(&self.sys, &drive, &under.2, &StaticOptions::default()).ok()?;
+        let pose = self.sys.pose(&drive, &sol.state, &mut self.sys.scratch());
+        Some(RatingCrossing {
+            drag_m: m.to_length_m,
+            segment: m.segment.unwrap_or_default(),
+            bucket_cg_m: pose.bucket_or_nan().cg_m,
+            carry_angle_deg: pose.carry_or_nan_deg(),
+        })
+    }
 }
 
 /// Run the chart: every hoist length's cycle, in parallel on the current rayon pool (install

@@ -100,7 +100,22 @@ pub fn columns(chart: &Chart) -> Vec<Column> {
         out.push(Column::flag(format!("{s}_sagging"), p, |q| {
             q.segments[k].sagging
         }));
+        out.push(Column::number(&format!("{s}_load_ratio"), p, |q| {
+            q.segments[k].load_ratio
+        }));
     }
+    out.push(Column::number("load_factor", p, |q| q.load_factor));
+    out.push(Column::flag("tight_line".into(), p, |q| q.tight_line));
+    out.push(Column::number("highest_ratio", p, |q| q.highest_ratio));
+    out.push(Column::text("highest_ratio_segment", p, |q| {
+        q.highest_ratio_segment.clone().unwrap_or_default()
+    }));
+    out.push(Column::number("largest_rate_hoist_n_per_m", p, |q| {
+        q.largest_rate_hoist_n_per_m
+    }));
+    out.push(Column::number("largest_rate_drag_n_per_m", p, |q| {
+        q.largest_rate_drag_n_per_m
+    }));
     out.push(Column::number("force_residual", p, |q| q.force_residual));
     out.push(Column::text("message", p, |q| {
         q.message.clone().unwrap_or_default()

@@ -213,6 +213,7 @@ impl Figure for PoseFigure<'_> {
             .label("unreachable (refused: slack hoist or bucket on the ground)")
             .legend(|(x, y)| Circle::new((x + 12, y), 6, RGBColor(200, 0, 0).filled()));
         }
+        tight_line_marks(&mut ch, self.chart)?;
         legend(&mut ch, SeriesLabelPosition::UpperLeft)?;
         ch.draw_series(std::iter::once(Text::new(
             "labels: drag rope length (m); ticks: bucket floor towards the lip",
@@ -225,6 +226,72 @@ impl Figure for PoseFigure<'_> {
         .map_err(err)?;
         Ok(())
     }
+}
+
+/// Colour of the tight-line marks (orange) and of the rating marks (dark red).
+const TIGHT: RGBColor = RGBColor(235, 140, 0);
+const RATING: RGBColor = RGBColor(170, 0, 60);
+
+/// On the pose picture: a ring around every tight-lined point, a dot on every point past a
+/// rating, and the rating contour (each cycle's crossing, joined across the cycles).
+fn tight_line_marks<'a, DB: DrawingBackend + 'a>(
+    ch: &mut Ch<'a, DB>,
+    chart: &Chart,
+) -> Result<(), PlotError> {
+    let a = chart.azimuth_rad;
+    let at = |p: &ChartPoint| (along_boom(p.bucket_cg_m, a), p.bucket_cg_m[2]);
+    let converged: Vec<&ChartPoint> = chart
+        .points()
+        .filter(|p| p.status == Status::Converged)
+        .collect();
+    let tight: Vec<(f64, f64)> = converged
+        .iter()
+        .filter(|p| p.tight_line)
+        .map(|p| at(p))
+        .collect();
+    if !tight.is_empty() {
+        ch.draw_series(
+            tight
+                .iter()
+                .map(|&p| Circle::new(p, 10, TIGHT.stroke_width(2))),
+        )
+        .map_err(err)?
+        .label("tight-lined (largest load at least the rig's tight-line factor times its weight)")
+        .legend(|(x, y)| Circle::new((x + 12, y), 8, TIGHT.stroke_width(2)));
+    }
+    let over: Vec<(f64, f64)> = converged
+        .iter()
+        .filter(|p| p.highest_ratio >= 1.0)
+        .map(|p| at(p))
+        .collect();
+    if !over.is_empty() {
+        ch.draw_series(
+            over.iter().map(|&p| {
+                EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], RATING.filled())
+            }),
+        )
+        .map_err(err)?
+        .label("past a segment's rated load")
+        .legend(|(x, y)| Rectangle::new([(x + 8, y - 4), (x + 16, y + 4)], RATING.filled()));
+    }
+    let contour: Vec<(f64, f64)> = chart
+        .cycles
+        .iter()
+        .flat_map(|c| c.rating_crossings.iter())
+        .map(|x| (along_boom(x.bucket_cg_m, a), x.bucket_cg_m[2]))
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    if !contour.is_empty() {
+        ch.draw_series(LineSeries::new(contour.clone(), RATING.stroke_width(1)))
+            .map_err(err)?;
+        ch.draw_series(contour.iter().map(|&p| {
+            EmptyElement::at(p) + Rectangle::new([(-6, -6), (6, 6)], RATING.stroke_width(2))
+        }))
+        .map_err(err)?
+        .label("rated load reached (rating contour)")
+        .legend(|(x, y)| Rectangle::new([(x + 6, y - 6), (x + 18, y + 6)], RATING.stroke_width(2)));
+    }
+    Ok(())
 }
 
 fn legend<'a, DB: DrawingBackend + 'a>(

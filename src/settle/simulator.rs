@@ -13,8 +13,8 @@ use crate::model::{
 };
 use crate::ranges::{OutOfRange, MAX_STEPS, MIN_TIME_STEP_S};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
-use crate::tight_line::{assess, TightLine};
 use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
+use crate::tight_line::{assess, TightLine};
 use serde::Serialize;
 
 /// How a settle ended.
@@ -758,6 +758,11 @@ impl Simulator {
     pub fn set_state(&mut self, y: &[f64]) {
         self.y.copy_from_slice(y);
         self.good.copy_from_slice(y);
+    }
+
+    /// The payload in the bucket now.
+    pub fn payload(&self) -> Payload {
+        self.sys.payload
     }
 
     /// The drive (prescribed inputs, f_T = 0) at the current time.
