@@ -94,6 +94,6 @@ fn the_python_package_agrees_with_the_command_line() {
     println!("{text}");
     assert!(out.status.success(), "pytest failed:\n{text}");
     // Every test ran: none skipped, the count as in the files.
-    assert!(text.contains("24 passed"), "{text}");
+    assert!(text.contains("25 passed"), "{text}");
     assert!(!text.contains("skipped"), "{text}");
 }

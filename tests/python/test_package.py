@@ -134,6 +134,21 @@ def test_payload_and_budget_errors_name_the_value_and_limit():
         dragline.settle(8.0, 4.4, preset="x")
 
 
+def test_past_a_rating_raises_unless_warned_and_reports_its_loads():
+    with pytest.raises(dragline.OverRatingError) as e:
+        dragline.settle(8.19912, 3.3528)
+    ref = cli("settle", "--hoist", "8.19912", "--drag", "3.3528")
+    assert ref.returncode == 3
+    assert str(e.value) in ref.stderr and "hoist_rope would carry" in str(e.value)
+    r = dragline.settle(8.19912, 3.3528, over_rating="warn")
+    assert r.status == "over_rating"
+    t = r.to_dict()["tight_line"]
+    assert t["highest_ratio"]["segment"] == "hoist_rope" and t["highest_ratio"]["ratio"] > 1
+    assert t["tight"] and t["load_factor"] > 40
+    ok = dragline.settle(8.001, 4.45).to_dict()["tight_line"]
+    assert not ok["tight"] and ok["highest_ratio"]["ratio"] < 1
+
+
 def test_unreachable_and_not_converged_raise_with_the_result():
     with pytest.raises(dragline.UnreachableError) as e:
         dragline.settle(10.4, 6.1, method="static")

@@ -22,7 +22,14 @@ from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _core
 from ._core import Rig
-from .errors import DraglineError, InputError, NotConvergedError, RigError, UnreachableError
+from .errors import (
+    DraglineError,
+    InputError,
+    NotConvergedError,
+    OverRatingError,
+    RigError,
+    UnreachableError,
+)
 from .results import SettleResult
 
 __version__ = _core.__version__
@@ -37,6 +44,7 @@ __all__ = [
     "InputError",
     "RigError",
     "UnreachableError",
+    "OverRatingError",
     "NotConvergedError",
     "RigLike",
     "PayloadLike",
@@ -87,6 +95,7 @@ def settle(
     method: str = "static",
     preset: Optional[str] = None,
     max_wall: float = 120.0,
+    over_rating: str = "refuse",
 ) -> SettleResult:
     """The static equilibrium for one command, as ``dragline settle --json`` computes it.
 
@@ -98,6 +107,8 @@ def settle(
         ``"dynamic"`` (the paper's damped RK4 settle from slack, seconds).
     preset: the artificial-load preset (a name from the rig file, or ``"none"``).
     max_wall: wall-clock budget of the settle (s).
+    over_rating: ``"refuse"`` (the default: raise :class:`OverRatingError` when a segment is
+        past its rated load) or ``"warn"`` (return it, ``status`` ``"over_rating"``).
 
     Returns a :class:`SettleResult` (pose, carry angle, every segment's tensions in N, the
     report). Raises :class:`InputError` for a value out of range (the message names it and the
@@ -112,6 +123,8 @@ def settle(
     result = SettleResult.from_document(json.loads(text))
     if result.status == "unreachable":
         raise UnreachableError(result.message or "unreachable", result)
+    if result.status == "over_rating" and over_rating != "warn":
+        raise OverRatingError(result.message or "over rating", result)
     if result.status == "not_converged":
         hint = "raise max_wall" + (", or try method='static'" if method == "dynamic" else "")
         raise NotConvergedError(f"{result.message}: {hint}", result)

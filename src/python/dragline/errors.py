@@ -33,6 +33,11 @@ class UnreachableError(DraglineError):
     command line's exit 3."""
 
 
+class OverRatingError(DraglineError):
+    """The equilibrium puts a segment past its rated load (the message names it, its load and
+    its rating): the command line's exit 3 without ``--over-rating warn``."""
+
+
 class NotConvergedError(DraglineError):
     """The settle stopped before rest (time, step or wall budget): the pose is not an
     equilibrium. The command line's exit 4."""

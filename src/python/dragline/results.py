@@ -116,7 +116,7 @@ class Report:
 class SettleResult:
     """One equilibrium: the bucket's pose, carry angle and every segment's tensions."""
 
-    #: ``converged``, ``unreachable`` or ``not_converged``.
+    #: ``converged``, ``unreachable``, ``over_rating`` or ``not_converged``.
     status: str
     message: Optional[str]
     rig_name: str
