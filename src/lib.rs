@@ -1,8 +1,9 @@
 //! dragline-equilibrium: static equilibrium of a dragline excavator's bucket and rigging,
 //! found by damped dynamic simulation (the 2004 paper's method; see `docs/model.md`).
 //!
-//! Layering: `model`, `settle`, `statics`, `catenary` and `rig` are the physics core (plain data
-//! in, plain data out; no ROS, tokio, clock or file I/O apart from `rig`'s file reader).
+//! Layering: `model`, `settle`, `statics`, `tight_line`, `payload`, `catenary` and `rig` are the
+//! physics core (plain data in, plain data out; no ROS, tokio, clock or file I/O apart from
+//! `rig`'s file reader).
 //! `node` (ROS 2 adapter) and `record` (MCAP recorder) are thin adapters behind the `node` feature.
 
 pub mod answer;
