@@ -3,7 +3,7 @@
 #
 #   docs/results.sh [--quick] [--rest-paper-only] [--only NAMES] [--skip NAMES] [--out FILE]
 #
-# NAMES is a comma-separated list of: settle, statics, chart, record, node_latency,
+# NAMES is a comma-separated list of: settle, statics, tight_line, chart, record, node_latency,
 # node_latency_static, cyclone_latency, rest_times. Every figure in the page is parsed from the
 # output of a command the script ran (criterion's estimates for the criterion benches, the
 # printed summary or JSON for the others); the page shows each command exactly as it was run.
@@ -25,7 +25,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-ALL="settle,statics,chart,record,node_latency,node_latency_static,cyclone_latency,rest_times"
+ALL="settle,statics,tight_line,chart,record,node_latency,node_latency_static,cyclone_latency,rest_times"
 QUICK=0
 REST_PAPER_ONLY=0
 ONLY="$ALL"
@@ -78,7 +78,7 @@ if [ "$QUICK" = 1 ]; then CRIT_ARGS=(-- --quick); PLAIN_ARGS=(-- quick); fi
 
 # Build everything first, outside the namespace (quiet; errors still show).
 bench_targets=()
-for b in settle statics chart record node_latency; do
+for b in settle statics tight_line chart record node_latency; do
     if wanted "$b" || { [ "$b" = node_latency ] && wanted node_latency_static; }; then
         bench_targets+=(--bench "$b")
     fi
@@ -118,7 +118,7 @@ run() {
     awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f\n", b - a }' >>"$LOGS/$name.secs"
 }
 
-for b in settle statics chart; do
+for b in settle statics tight_line chart; do
     wanted "$b" && run "$b" -- cargo bench --bench "$b" "${CRIT_ARGS[@]}"
 done
 wanted record && run record -- cargo bench --bench record "${PLAIN_ARGS[@]}"
@@ -300,6 +300,35 @@ if ran("statics"):
         v = crit.get(key)
         w(f"| {label} | {fmt_s(v)} | {iters[key]} | {v / base:.1f} |" if (v and base) else f"| {label} | {fmt_s(v)} | {iters[key]} | n/a |")
     w("")
+
+# --- tight_line ---
+if ran("tight_line"):
+    w("## Rated loads, margins and the payload estimate (`benches/tight_line.rs`)")
+    w("")
+    section_cmd("tight_line")
+    names = [("tight_line/warm_solve", "warm solve, 14.6 → 14.1 ft (baseline)"),
+             ("tight_line/assess", "`tight_line::assess` of that equilibrium (every answer carries it)"),
+             ("tight_line/margins_hanging", "both margins from it (hanging, hoist 26.25 ft)"),
+             ("tight_line/margin_cycle_iii", "drag margin at hoist 26.9 ft, drag 12 ft (near the tight line)"),
+             ("tight_line/payload_6kg_cold", "payload estimate of 6 kg at 14.6 ft, cold"),
+             ("tight_line/payload_6kg_warm", "the same, warm from the empty rig's equilibrium")]
+    base = crit.get("tight_line/warm_solve")
+    text = outs("tight_line")[0]
+    w("Reference rig, one thread. Criterion medians; the baseline is the warm static solve each is")
+    w("built from, measured in the same process. The bench's summary (plain-loop medians):")
+    w("")
+    w("| what | median | median / warm solve |")
+    w("|---|---|---|")
+    for key, label in names:
+        v = crit.get(key)
+        w(f"| {label} | {fmt_s(v)} | {v / base:.2f} |" if (v and base) else f"| {label} | {fmt_s(v)} | n/a |")
+    w("")
+    summary = text[text.find("tight_line summary"):] if "tight_line summary" in text else ""
+    if summary:
+        w("```")
+        w(summary.strip())
+        w("```")
+        w("")
 
 # --- chart ---
 if ran("chart"):
