@@ -583,13 +583,24 @@ fn parse_ropes(
                 .req("relaxation_time")?
                 .node()
                 .within(&ranges::RELAXATION_TIME)?,
-            rated_load_n: match n.opt("rated_load")? {
-                Some(c) => Some(c.node().within(&ranges::RATED_LOAD)?),
-                None => None,
-            },
+            rated_load_n: rated_load(&n, &c.path)?,
         });
     }
     Ok(out)
+}
+
+/// A segment's `rated_load` (N), optional; `rated_load_n` is read as the same key (the unit
+/// spelled out), and giving both is refused.
+fn rated_load(n: &Node, path: &str) -> Result<Option<f64>, RigError> {
+    match (n.opt("rated_load")?, n.opt("rated_load_n")?) {
+        (Some(_), Some(_)) => Err(RigError::Invalid {
+            field: join(path, "rated_load_n"),
+            problem: "is `rated_load` again (the same key with its unit spelled out); give one"
+                .into(),
+        }),
+        (Some(c), None) | (None, Some(c)) => Ok(Some(c.node().within(&ranges::RATED_LOAD)?)),
+        (None, None) => Ok(None),
+    }
 }
 
 /// A dragline reels exactly one hoist and one drag rope.
@@ -1063,6 +1074,12 @@ mod tests {
         let hoist = &rig.ropes[rig.rope_index("hoist_rope").expect("hoist rope")];
         assert_eq!(hoist.rated_load_n, Some(1500.0));
         assert_eq!(rig.limits.tight_line_load_factor, 3.0);
+        let spelled = REFERENCE_RIG_YAML.replacen("rated_load: 1500.0", "rated_load_n: 1200.0", 1);
+        let r = parse_rig(&spelled).expect("rated_load_n");
+        assert_eq!(
+            r.ropes[r.rope_index("hoist_rope").expect("hoist")].rated_load_n,
+            Some(1200.0)
+        );
         let m = rig
             .measurements
             .drag_tension
