@@ -198,3 +198,51 @@ fn past_a_rating_is_named_with_no_margin() {
     assert!(!t.tight && t.load_factor < 2.0, "{t:?}");
     assert!(t.over_rating().is_none());
 }
+
+/// With ratings no load reaches, the drag margin runs to where the rig stops: its lower limit,
+/// or a state it cannot take; an unrated rig has no margin.
+#[test]
+fn without_a_reachable_rating_the_margin_ends_at_the_limit_or_the_rig() {
+    let mut rig = reference_rig();
+    for r in &mut rig.ropes {
+        r.rated_load_n = r.rated_load_n.map(|x| x * 1e4);
+    }
+    let sys = System::new(&rig, None);
+    let (hoist, drag) = (ft(31.0), ft(13.0));
+    let y = equilibrium(&sys, hoist, drag, None);
+    let m = margin(
+        &rig,
+        &sys,
+        (hoist, drag, 0.0),
+        &y,
+        Reel::Drag,
+        &MarginOptions::default(),
+    );
+    println!("{m:?}");
+    let lo = rig.limits.drag_length_m.expect("drag limits")[0];
+    match m.end {
+        MarginEnd::Limit => assert!((m.to_length_m - lo).abs() < 1e-12, "{m:?}"),
+        MarginEnd::Unreachable => {
+            let why = m.reason.as_deref().unwrap_or("");
+            assert!(why.contains("unreachable"), "{m:?}");
+            assert!(m.to_length_m > lo && m.margin_m > 0.0, "{m:?}");
+        }
+        _ => panic!("expected the limit or the rig's end: {m:?}"),
+    }
+    for r in &mut rig.ropes {
+        r.rated_load_n = None;
+    }
+    let m = margin(
+        &rig,
+        &sys,
+        (hoist, drag, 0.0),
+        &y,
+        Reel::Drag,
+        &MarginOptions::default(),
+    );
+    assert_eq!(m.end, MarginEnd::Unrated);
+    assert!(
+        m.reason.as_deref().unwrap_or("").contains("rated_load"),
+        "{m:?}"
+    );
+}
