@@ -11,8 +11,12 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BodyPose.msg"
   "msg/Command.msg"
   "msg/EquilibriumState.msg"
+  "msg/PayloadEstimate.msg"
+  "msg/RatingMargin.msg"
+  "msg/RigLoad.msg"
   "msg/SegmentTension.msg"
   "msg/SettleReport.msg"
+  "msg/TightLine.msg"
   "srv/Settle.srv"
   DEPENDENCIES builtin_interfaces geometry_msgs std_msgs
 )

@@ -6,7 +6,8 @@
   <description>
     Interfaces of the dragline_equilibrium node (dragline-equilibrium): length commands, the
     rigging equilibrium it computes (bucket pose, carry angle, body poses, rope tensions, settle
-    report) and the Settle service. SI units throughout (REP 103).
+    report, loads against the rated loads and the tight line, payload estimates) and the Settle
+    service. SI units throughout (REP 103).
   </description>
   <maintainer email="dragline-equilibrium@users.noreply.github.com">dragline-equilibrium maintainers</maintainer>
   <license>Apache-2.0</license>

@@ -25,8 +25,11 @@ float64 carry_angle
 
 # Pose of every body: bucket, spreader_bar, hoist_cluster, drag_cluster.
 BodyPose[] bodies
-# Tensions of every rope segment, N.
+# Tensions of every rope segment, N, with their ratings and rates.
 SegmentTension[] segments
+# The loads against the rig's ratings and weight (the tight line); `assessed` false when the
+# state is not a converged equilibrium.
+RigLoad load
 
 # How the settle went; an unconverged report means this is not an equilibrium.
 SettleReport report

@@ -12,3 +12,13 @@ float64 tension_max
 # True when the segment no longer carries load: an element is slack, or a chain sags (its
 # lowest tension is below its own weight).
 bool slack
+# The segment's rated load from the rig file (`rated_load`), N; NaN when the rig gives none.
+float64 rated_load
+# tension_max / rated_load (1); above 1 the segment is past its rating. NaN when unrated.
+float64 load_ratio
+# d tension_max / d commanded hoist length, N/m, from the equilibrium's own Jacobian: reeling
+# the hoist rope in by 1 m changes tension_max by about minus this. NaN when the state was not
+# assessed (a transient, an unconverged state; see RigLoad.assessed).
+float64 rate_hoist
+# d tension_max / d commanded drag length, N/m. NaN when not assessed.
+float64 rate_drag

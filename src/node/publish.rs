@@ -1,19 +1,22 @@
 //! From the engine's answer to ROS messages: `state`, `bucket_pose`, `carry_angle`,
-//! `tension/<segment>`, `/tf`, `~/markers` and `/diagnostics` entries. Pure functions: SI units
-//! (m, rad, N, s), REP 103 frames (x forward along the boom at azimuth 0, y left, z up), poses
-//! and points in the `world_frame` parameter's frame (`world` by default).
+//! `tension/<segment>`, `/tf`, `~/markers`, `~/tight_line`, `payload_estimate` and `/diagnostics`
+//! entries. Pure functions: SI units (m, rad, N, s), REP 103 frames (x forward along the boom at
+//! azimuth 0, y left, z up), poses and points in the `world_frame` parameter's frame (`world` by default).
 
 use nalgebra::{Quaternion as NQuaternion, UnitQuaternion, Vector3 as NVector3};
 
 use crate::model::{BodyPose as ModelBodyPose, Pose as ModelPose};
 use crate::node::msgs::{
     BodyPose, ColorRGBA, Command as CommandMsg, DiagnosticStatus, EquilibriumState, Header,
-    KeyValue, Marker, MarkerArray, Point, Pose, PoseStamped, Quaternion, SegmentTension,
-    SettleReport as ReportMsg, TFMessage, Time, Transform, TransformStamped, Vector3,
+    KeyValue, Marker, MarkerArray, PayloadEstimate as PayloadEstimateMsg, Point, Pose, PoseStamped,
+    Quaternion, RatingMargin, RigLoad, SegmentTension, SettleReport as ReportMsg, TFMessage,
+    TightLine as TightLineMsg, Time, Transform, TransformStamped, Vector3,
 };
 use crate::node::settings::Settings;
+use crate::payload::PayloadEstimate as Estimate;
 use crate::rig::RigSpec;
 use crate::settle::{Command, Outcome, SettleReport};
+use crate::tight_line::{Margin, MarginEnd, Margins, TightLine as Assessment};
 
 /// A `[w, x, y, z]` unit quaternion as a message.
 pub fn quaternion(wxyz: &[f64; 4]) -> Quaternion {
@@ -123,12 +126,7 @@ pub fn state(
     let a = &bucket.attitude;
     EquilibriumState {
         header: header(&settings.world_frame, stamp),
-        command: CommandMsg {
-            header: header("", command_stamp),
-            hoist_length: command.hoist_length_m,
-            drag_length: command.drag_length_m,
-            boom_azimuth: command.boom_azimuth_rad,
-        },
+        command: command_msg(command, command_stamp),
         bucket_pose: body_pose(&bucket),
         bucket_cg: point(&bucket.cg_m),
         pitch: a.pitch_rad,
@@ -146,15 +144,146 @@ pub fn state(
         segments: pose
             .segments
             .iter()
-            .map(|s| SegmentTension {
-                name: s.name.clone(),
-                tension_start: s.tension_start_n,
-                tension_end: s.tension_end_n,
-                tension_max: s.tension_max_n,
-                slack: s.slack,
+            .map(|s| {
+                let rated = rated_load(&settings.rig, &s.name);
+                SegmentTension {
+                    name: s.name.clone(),
+                    tension_start: s.tension_start_n,
+                    tension_end: s.tension_end_n,
+                    tension_max: s.tension_max_n,
+                    slack: s.slack,
+                    rated_load: rated.unwrap_or(f64::NAN),
+                    load_ratio: rated.map_or(f64::NAN, |r| s.tension_max_n / r),
+                    rate_hoist: f64::NAN,
+                    rate_drag: f64::NAN,
+                }
             })
             .collect(),
+        load: RigLoad::default(),
         report: report(r),
+    }
+}
+
+/// The rating of the segment `name` in `rig`, N.
+fn rated_load(rig: &RigSpec, name: &str) -> Option<f64> {
+    rig.ropes
+        .iter()
+        .find(|r| r.name == name)
+        .and_then(|r| r.rated_load_n)
+}
+
+/// The loads of an assessed equilibrium as `RigLoad` (`None`: not assessed, NaN and empty).
+pub fn rig_load(t: Option<&Assessment>) -> RigLoad {
+    let Some(t) = t else {
+        return RigLoad::default();
+    };
+    let h = t.highest_ratio.as_ref();
+    RigLoad {
+        assessed: true,
+        weight: t.weight_n,
+        largest_segment: t.largest_segment.clone(),
+        largest_load: t.largest_load_n,
+        load_factor: t.load_factor,
+        tight_line_load_factor: t.tight_line_load_factor,
+        tight_line: t.tight,
+        largest_rate_hoist: t.largest_rate_hoist_n_per_m,
+        largest_rate_drag: t.largest_rate_drag_n_per_m,
+        highest_ratio_segment: h.map(|r| r.segment.clone()).unwrap_or_default(),
+        highest_ratio_load: h.map_or(f64::NAN, |r| r.load_n),
+        highest_ratio_rated_load: h.map_or(f64::NAN, |r| r.rated_load_n),
+        highest_ratio: h.map_or(f64::NAN, |r| r.ratio),
+    }
+}
+
+/// `state` with the equilibrium's assessment (`state.load`, each segment's rates); unchanged
+/// (not assessed) for `None`.
+pub fn with_loads(mut state: EquilibriumState, t: Option<&Assessment>) -> EquilibriumState {
+    state.load = rig_load(t);
+    if let Some(t) = t {
+        for seg in &mut state.segments {
+            if let Some(l) = t.segments.iter().find(|l| l.name == seg.name) {
+                seg.rate_hoist = l.rate_hoist_n_per_m;
+                seg.rate_drag = l.rate_drag_n_per_m;
+            }
+        }
+    }
+    state
+}
+
+/// One margin as a message.
+pub fn rating_margin(m: &Margin) -> RatingMargin {
+    RatingMargin {
+        reel: m.reel.word().to_owned(),
+        end: margin_end_word(&m.end).to_owned(),
+        from_length: m.from_length_m,
+        to_length: m.to_length_m,
+        margin: m.margin_m,
+        segment: m.segment.clone().unwrap_or_default(),
+        reason: m.reason.clone().unwrap_or_default(),
+        solves: u32::try_from(m.solves).unwrap_or(u32::MAX),
+    }
+}
+
+/// How a margin search ended, as `RatingMargin.end` spells it.
+pub fn margin_end_word(e: &MarginEnd) -> &'static str {
+    match e {
+        MarginEnd::Rating => "rating",
+        MarginEnd::OverNow => "over_now",
+        MarginEnd::Limit => "limit",
+        MarginEnd::Unreachable => "unreachable",
+        MarginEnd::NotSolved => "not_solved",
+        MarginEnd::Unrated => "unrated",
+    }
+}
+
+/// `~/tight_line`: the command, the loads and both margins.
+pub fn tight_line(
+    command: &Command,
+    command_stamp: Time,
+    t: &Assessment,
+    m: &Margins,
+    settings: &Settings,
+    stamp: Time,
+) -> TightLineMsg {
+    TightLineMsg {
+        header: header(&settings.world_frame, stamp),
+        command: command_msg(command, command_stamp),
+        load: rig_load(Some(t)),
+        drag_margin: rating_margin(&m.drag),
+        hoist_margin: rating_margin(&m.hoist),
+    }
+}
+
+/// A command as a message, stamped `stamp`.
+pub fn command_msg(command: &Command, stamp: Time) -> CommandMsg {
+    CommandMsg {
+        header: header("", stamp),
+        hoist_length: command.hoist_length_m,
+        drag_length: command.drag_length_m,
+        boom_azimuth: command.boom_azimuth_rad,
+    }
+}
+
+/// `payload_estimate`: the estimate at `command`, stamped `stamp` (the later measurement's).
+pub fn payload_estimate(command: &Command, e: &Estimate, stamp: Time) -> PayloadEstimateMsg {
+    PayloadEstimateMsg {
+        header: header("", stamp),
+        command: command_msg(command, stamp),
+        hoist_tension_measured: e.measured_n[0],
+        drag_tension_measured: e.measured_n[1],
+        hoist_sigma: e.sigma_n[0],
+        drag_sigma: e.sigma_n[1],
+        hoist_tension_predicted: e.predicted_n[0],
+        drag_tension_predicted: e.predicted_n[1],
+        mass: e.mass_kg,
+        mass_sigma: e.mass_sigma_kg,
+        cg_estimated: e.cg_x_m.is_some(),
+        cg_x: e.cg_x_m.unwrap_or(f64::NAN),
+        cg_x_sigma: e.cg_x_sigma_m.unwrap_or(f64::NAN),
+        residual: e.residual_n,
+        converged: e.converged,
+        at_zero: e.at_zero,
+        iterations: u32::try_from(e.iterations).unwrap_or(u32::MAX),
     }
 }
 

@@ -109,6 +109,39 @@ class SegmentTension_(IdlStruct, typename="dragline_msgs::msg::dds_::SegmentTens
     tension_end: t.float64
     tension_max: t.float64
     slack: bool
+    rated_load: t.float64
+    load_ratio: t.float64
+    rate_hoist: t.float64
+    rate_drag: t.float64
+
+
+@dataclass
+class RigLoad_(IdlStruct, typename="dragline_msgs::msg::dds_::RigLoad_"):
+    assessed: bool
+    weight: t.float64
+    largest_segment: str
+    largest_load: t.float64
+    load_factor: t.float64
+    tight_line_load_factor: t.float64
+    tight_line: bool
+    largest_rate_hoist: t.float64
+    largest_rate_drag: t.float64
+    highest_ratio_segment: str
+    highest_ratio_load: t.float64
+    highest_ratio_rated_load: t.float64
+    highest_ratio: t.float64
+
+
+@dataclass
+class RatingMargin_(IdlStruct, typename="dragline_msgs::msg::dds_::RatingMargin_"):
+    reel: str
+    end: str
+    from_length: t.float64
+    to_length: t.float64
+    margin: t.float64
+    segment: str
+    reason: str
+    solves: t.uint32
 
 
 @dataclass
@@ -140,7 +173,38 @@ class EquilibriumState_(IdlStruct, typename="dragline_msgs::msg::dds_::Equilibri
     carry_angle: t.float64
     bodies: t.sequence[BodyPose_]
     segments: t.sequence[SegmentTension_]
+    load: RigLoad_
     report: SettleReport_
+
+
+@dataclass
+class TightLine_(IdlStruct, typename="dragline_msgs::msg::dds_::TightLine_"):
+    header: Header_
+    command: Command_
+    load: RigLoad_
+    drag_margin: RatingMargin_
+    hoist_margin: RatingMargin_
+
+
+@dataclass
+class PayloadEstimate_(IdlStruct, typename="dragline_msgs::msg::dds_::PayloadEstimate_"):
+    header: Header_
+    command: Command_
+    hoist_tension_measured: t.float64
+    drag_tension_measured: t.float64
+    hoist_sigma: t.float64
+    drag_sigma: t.float64
+    hoist_tension_predicted: t.float64
+    drag_tension_predicted: t.float64
+    mass: t.float64
+    mass_sigma: t.float64
+    cg_estimated: bool
+    cg_x: t.float64
+    cg_x_sigma: t.float64
+    residual: t.float64
+    converged: bool
+    at_zero: bool
+    iterations: t.uint32
 
 
 # rmw_cyclonedds_cpp prepends `struct cdds_request_header_t { uint64_t guid; int64_t seq; }` to

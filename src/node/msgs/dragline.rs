@@ -50,6 +50,152 @@ ros_message! {
         tension_max: f64 => "float64",
         /// The segment carries no load.
         slack: bool => "bool",
+        /// The rig file's rated load, N (NaN: unrated).
+        rated_load: f64 => "float64",
+        /// tension_max / rated_load (NaN: unrated).
+        load_ratio: f64 => "float64",
+        /// d tension_max / d commanded hoist length, N/m (NaN: not assessed).
+        rate_hoist: f64 => "float64",
+        /// d tension_max / d commanded drag length, N/m (NaN: not assessed).
+        rate_drag: f64 => "float64",
+    }
+}
+
+ros_message! {
+    /// `dragline_msgs/msg/RigLoad`: an equilibrium's loads against the ratings and the weight.
+    pub struct RigLoad = "dragline_msgs/msg/RigLoad", text = include_str!("../../../msg/msg/RigLoad.msg");
+    {
+        /// Converged and assessed (else NaN and empty below).
+        assessed: bool => "bool",
+        /// Weight carried, N.
+        weight: f64 => "float64",
+        /// The most loaded segment.
+        largest_segment: String => "string",
+        /// Its load, N.
+        largest_load: f64 => "float64",
+        /// largest_load / weight.
+        load_factor: f64 => "float64",
+        /// The rig's tight-line threshold.
+        tight_line_load_factor: f64 => "float64",
+        /// load_factor at or past the threshold.
+        tight_line: bool => "bool",
+        /// d largest_load / d hoist length, N/m.
+        largest_rate_hoist: f64 => "float64",
+        /// d largest_load / d drag length, N/m.
+        largest_rate_drag: f64 => "float64",
+        /// The rated segment nearest its rating (empty: none rated).
+        highest_ratio_segment: String => "string",
+        /// Its load, N.
+        highest_ratio_load: f64 => "float64",
+        /// Its rated load, N.
+        highest_ratio_rated_load: f64 => "float64",
+        /// load / rating (NaN: none rated).
+        highest_ratio: f64 => "float64",
+    }
+}
+
+impl Default for RigLoad {
+    /// Not assessed: NaN and empty.
+    fn default() -> Self {
+        RigLoad {
+            assessed: false,
+            weight: f64::NAN,
+            largest_segment: String::new(),
+            largest_load: f64::NAN,
+            load_factor: f64::NAN,
+            tight_line_load_factor: f64::NAN,
+            tight_line: false,
+            largest_rate_hoist: f64::NAN,
+            largest_rate_drag: f64::NAN,
+            highest_ratio_segment: String::new(),
+            highest_ratio_load: f64::NAN,
+            highest_ratio_rated_load: f64::NAN,
+            highest_ratio: f64::NAN,
+        }
+    }
+}
+
+ros_message! {
+    /// `dragline_msgs/msg/RatingMargin`: how far one rope can be reeled in before a rating.
+    #[derive(Default)]
+    pub struct RatingMargin = "dragline_msgs/msg/RatingMargin", text = include_str!("../../../msg/msg/RatingMargin.msg");
+    {
+        /// `hoist` or `drag`.
+        reel: String => "string",
+        /// `rating`, `over_now`, `limit`, `unreachable`, `not_solved`, `unrated`.
+        end: String => "string",
+        /// Commanded length the search started from, m.
+        from_length: f64 => "float64",
+        /// Where it ended, m.
+        to_length: f64 => "float64",
+        /// from_length − to_length, m.
+        margin: f64 => "float64",
+        /// The segment reaching its rating.
+        segment: String => "string",
+        /// Why it stopped short.
+        reason: String => "string",
+        /// Static solves taken.
+        solves: u32 => "uint32",
+    }
+}
+
+ros_message! {
+    /// `dragline_msgs/msg/TightLine`: loads and margins at the equilibrium (`~/tight_line`).
+    #[derive(Default)]
+    pub struct TightLine = "dragline_msgs/msg/TightLine", text = include_str!("../../../msg/msg/TightLine.msg");
+    {
+        /// Stamp and frame (world).
+        header: Header => "std_msgs/Header",
+        /// The command of the equilibrium.
+        command: Command => "dragline_msgs/Command",
+        /// The loads.
+        load: RigLoad => "dragline_msgs/RigLoad",
+        /// Reeling the drag in.
+        drag_margin: RatingMargin => "dragline_msgs/RatingMargin",
+        /// Reeling the hoist in.
+        hoist_margin: RatingMargin => "dragline_msgs/RatingMargin",
+    }
+}
+
+ros_message! {
+    /// `dragline_msgs/msg/PayloadEstimate`: the payload from measured tensions.
+    #[derive(Default)]
+    pub struct PayloadEstimate = "dragline_msgs/msg/PayloadEstimate", text = include_str!("../../../msg/msg/PayloadEstimate.msg");
+    {
+        /// Stamp: the later measurement's.
+        header: Header => "std_msgs/Header",
+        /// The command it was estimated at.
+        command: Command => "dragline_msgs/Command",
+        /// Measured hoist tension, N.
+        hoist_tension_measured: f64 => "float64",
+        /// Measured drag tension, N.
+        drag_tension_measured: f64 => "float64",
+        /// 1σ of the hoist tension, N.
+        hoist_sigma: f64 => "float64",
+        /// 1σ of the drag tension, N.
+        drag_sigma: f64 => "float64",
+        /// Model hoist tension at the estimate, N.
+        hoist_tension_predicted: f64 => "float64",
+        /// Model drag tension at the estimate, N.
+        drag_tension_predicted: f64 => "float64",
+        /// Mass, kg.
+        mass: f64 => "float64",
+        /// Its 1σ, kg.
+        mass_sigma: f64 => "float64",
+        /// The CG along the bucket's x was estimated.
+        cg_estimated: bool => "bool",
+        /// CG along the bucket's x, m (NaN: not estimated).
+        cg_x: f64 => "float64",
+        /// Its 1σ, m (NaN: not estimated).
+        cg_x_sigma: f64 => "float64",
+        /// Residual, N.
+        residual: f64 => "float64",
+        /// The fit settled.
+        converged: bool => "bool",
+        /// The mass was held at 0.
+        at_zero: bool => "bool",
+        /// Gauss–Newton iterations.
+        iterations: u32 => "uint32",
     }
 }
 
@@ -124,6 +270,8 @@ ros_message! {
         bodies: Vec<BodyPose> => "dragline_msgs/BodyPose[]",
         /// Every segment's tensions.
         segments: Vec<SegmentTension> => "dragline_msgs/SegmentTension[]",
+        /// The loads against ratings and weight.
+        load: RigLoad => "dragline_msgs/RigLoad",
         /// The settle report.
         report: SettleReport => "dragline_msgs/SettleReport",
     }
@@ -193,7 +341,11 @@ pub(super) fn dragline_types() -> Vec<TypeInfo> {
         TypeInfo::of::<SegmentTension>(),
         TypeInfo::of::<BodyPose>(),
         TypeInfo::of::<SettleReport>(),
+        TypeInfo::of::<RigLoad>(),
         TypeInfo::of::<EquilibriumState>(),
+        TypeInfo::of::<RatingMargin>(),
+        TypeInfo::of::<TightLine>(),
+        TypeInfo::of::<PayloadEstimate>(),
         TypeInfo::of::<SettleRequest>(),
         TypeInfo::of::<SettleResponse>(),
         TypeInfo::of::<SettleEvent>(),

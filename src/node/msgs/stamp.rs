@@ -2,8 +2,8 @@
 //! (rosbag2 writes the send time; the stamp is what a replay or a plot wants).
 
 use super::{
-    Command, DiagnosticArray, EquilibriumState, Float64, Log, MarkerArray, PoseStamped,
-    SettleRequest, SettleResponse, TFMessage, Time,
+    Command, DiagnosticArray, EquilibriumState, Float64, Log, MarkerArray, PayloadEstimate,
+    PoseStamped, SettleRequest, SettleResponse, TFMessage, TightLine, Time,
 };
 
 /// The stamp of a message, in ns since the epoch; `None` for a type without one, or for a zero
@@ -33,7 +33,14 @@ macro_rules! header_stamp {
     )+};
 }
 
-header_stamp!(Command, PoseStamped, EquilibriumState, DiagnosticArray);
+header_stamp!(
+    Command,
+    PoseStamped,
+    EquilibriumState,
+    DiagnosticArray,
+    TightLine,
+    PayloadEstimate
+);
 
 impl MessageStamp for Log {
     fn stamp_ns(&self) -> Option<u64> {
