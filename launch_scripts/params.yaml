@@ -45,6 +45,13 @@
     engine: static
     # ~/settle on the wire: cyclone (rmw_cyclonedds_cpp clients) or enhanced (rmw_fastrtps).
     service_mapping: cyclone
+    # A command whose equilibrium puts a rope segment past its rated load: refuse (refused like
+    # an unreachable one, naming the segment, its load and its rating) or warn (accepted; the
+    # tight-line diagnostics go ERROR).
+    over_rating: refuse
+    # The tight-line diagnostics go WARN when the smaller margin to a rated load is below this
+    # (m of rope reeled in); 0: only the load factor warns.
+    tight_line_warn_margin: 0.15
     # Record every message received and published to a rosbag2 bag directory per run, named
     # by its UTC start: <bag_directory>/dragline_<YYYYMMDDTHHMMSSZ>/ holding metadata.yaml and
     # the files dragline_<YYYYMMDDTHHMMSSZ>_<n>.mcap.

@@ -384,6 +384,16 @@ pub const RATED_LOAD: Range = Range {
     zero_off: false,
 };
 
+/// `tight_line_warn_margin` (m): the margin to a rated load below which the node warns.
+pub const TIGHT_LINE_WARN_MARGIN: Range = Range {
+    lo: 1e-3,
+    hi: 100.0,
+    unit: "m",
+    reason: "0 switches the warning off; below 1 mm the warning comes only at the rating \
+             itself; 100 m is longer than any dragline's rope travel",
+    zero_off: true,
+};
+
 /// `limits.tight_line_load_factor`: largest segment load over the rig weight past which the
 /// rig counts as tight-lined.
 pub const TIGHT_LINE_FACTOR: Range = Range {

@@ -66,6 +66,10 @@ fn outputs() -> Vec<(String, &'static str)> {
         ),
         ("/tf".into(), "tf2_msgs/msg/TFMessage"),
         ("/diagnostics".into(), "diagnostic_msgs/msg/DiagnosticArray"),
+        (
+            "/dragline/dragline_equilibrium/tight_line".into(),
+            "dragline_msgs/msg/TightLine",
+        ),
         ("/rosout".into(), "rcl_interfaces/msg/Log"),
     ];
     for s in SEGMENTS {

@@ -597,9 +597,16 @@ async fn extreme_parameter_values_never_wedge_the_node() {
         for v in extremes {
             tried += 1;
             let r = set_one(p.name, ParameterValue::Double(v)).await;
-            // 0 is allowed for the rates (off) and the rest hold (a one-step check).
-            let rate_off =
-                v == 0.0 && ["transient_rate", "tf_rate", "settle.rest_hold"].contains(&p.name);
+            // 0 is allowed for the rates (off), the rest hold (a one-step check) and the
+            // tight-line warning margin (off: only the load factor warns).
+            let rate_off = v == 0.0
+                && [
+                    "transient_rate",
+                    "tf_rate",
+                    "settle.rest_hold",
+                    "tight_line_warn_margin",
+                ]
+                .contains(&p.name);
             assert_eq!(r.successful, rate_off, "{} = {v}: {r:?}", p.name);
             if !r.successful {
                 refused += 1;

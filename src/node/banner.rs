@@ -8,7 +8,7 @@ use crate::node::client::client_ros_args;
 use crate::node::interface::{self, Qos};
 use crate::node::msgs::{
     Command as CommandMsg, DiagnosticArray, EquilibriumState, Float64, Log, MarkerArray,
-    PoseStamped, RosType, TFMessage,
+    PayloadEstimate, PoseStamped, RosType, TFMessage, TightLine,
 };
 use crate::node::names::{NameError, NameResolver};
 use crate::node::settings::Settings;
@@ -43,6 +43,8 @@ struct Row {
 fn qos_word(q: Qos) -> &'static str {
     if q.transient_local {
         "latched"
+    } else if !q.reliable {
+        "best effort"
     } else {
         "stream"
     }
@@ -74,6 +76,8 @@ fn published(info: &BannerInfo) -> Result<Vec<Row>, NameError> {
         row::<EquilibriumState>(r, TRANSIENT, STREAM_QOS)?,
         row::<TFMessage>(r, TF, LATCHED_QOS)?,
         row::<DiagnosticArray>(r, DIAGNOSTICS, LATCHED_QOS)?,
+        row::<TightLine>(r, TIGHT_LINE, LATCHED_QOS)?,
+        row::<PayloadEstimate>(r, PAYLOAD_ESTIMATE, LATCHED_QOS)?,
     ]);
     if info.rosout {
         rows.push(row::<Log>(r, ROSOUT, ROSOUT_QOS)?);
@@ -88,6 +92,8 @@ fn subscribed(r: &NameResolver) -> Result<Vec<Row>, NameError> {
         row::<Float64>(r, DRAG_LENGTH_CMD, COMMAND_QOS)?,
         row::<Float64>(r, BOOM_AZIMUTH_CMD, COMMAND_QOS)?,
         row::<CommandMsg>(r, COMMAND, COMMAND_QOS)?,
+        row::<Float64>(r, HOIST_TENSION_MEASURED, MEASURED_QOS)?,
+        row::<Float64>(r, DRAG_TENSION_MEASURED, MEASURED_QOS)?,
     ])
 }
 

@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use crate::rig::Reel;
 use crate::settle::{CommandUpdate, Rejection};
 
 /// What the subscription and service tasks report to the publishers.
@@ -29,6 +30,18 @@ pub enum InputEvent {
         type_name: &'static str,
         /// The decoder's error.
         reason: String,
+    },
+    /// A measured rope tension (`hoist_tension_measured`, `drag_tension_measured`), not yet
+    /// checked.
+    Measured {
+        /// Topic it came on.
+        source: Arc<str>,
+        /// Which rope.
+        reel: Reel,
+        /// The tension, N.
+        tension_n: f64,
+        /// Its stamp: the sender's source timestamp, else the receive time (ns since the epoch).
+        stamp_ns: i64,
     },
     /// A log line (from the service, say).
     Log {

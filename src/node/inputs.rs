@@ -2,6 +2,10 @@
 //! (`std_msgs/msg/Float64`) and `command` (`dragline_msgs/msg/Command`), reliable, volatile,
 //! keep-last 10. Each runs as its own task: take, tap, hand to the worker's inbox (a cheap
 //! check, never a settle), report a rejection to the publishers.
+//!
+//! The measured tensions, `hoist_tension_measured` and `drag_tension_measured`
+//! (`std_msgs/msg/Float64`, N; best effort, volatile, keep-last 10): take, tap, hand to the
+//! publishers, which pair them and estimate the payload beside the settle.
 
 use std::sync::Arc;
 
@@ -10,12 +14,13 @@ use tokio::sync::mpsc;
 
 use crate::node::error::NodeError;
 use crate::node::events::InputEvent;
-use crate::node::interface::{self, COMMAND_QOS};
+use crate::node::interface::{self, COMMAND_QOS, MEASURED_QOS};
 use crate::node::msgs::{Command as CommandMsg, Float64, MessageStamp, RosType};
 use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::tap::{now_ns, Direction, TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
 use crate::node::writer_types::WriterTypes;
+use crate::rig::Reel;
 use crate::settle::CommandUpdate;
 
 /// A message type that carries a command update.
@@ -148,7 +153,88 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
     }
 }
 
-/// All four command subscriptions, spawned on the runtime.
+/// One measured-tension subscription, ready to run.
+pub struct TensionInput {
+    subscription: ros2_client::Subscription<Float64>,
+    reel: Reel,
+    topic: TapTopic,
+    source: Arc<str>,
+    writers: WriterTypes,
+}
+
+impl TensionInput {
+    /// Subscribes to the node-relative topic `relative`.
+    pub fn create(
+        node: &mut ros2_client::Node,
+        participant: &rustdds::DomainParticipant,
+        resolver: &NameResolver,
+        relative: &str,
+        reel: Reel,
+    ) -> Result<TensionInput, NodeError> {
+        let name = resolver.resolve_topic(relative)?;
+        let profile = MEASURED_QOS.ros2_client();
+        let topic = node
+            .create_topic(
+                &to_ros2_client_name(&name)?,
+                Float64::message_type_name(),
+                &profile,
+            )
+            .map_err(|e| NodeError::create(&name, e))?;
+        let subscription = node
+            .create_subscription::<Float64>(&topic, Some(profile))
+            .map_err(|e| NodeError::create(&name, e))?;
+        Ok(TensionInput {
+            subscription,
+            reel,
+            topic: TapTopic::new::<Float64>(&name, MEASURED_QOS, Direction::Received),
+            source: Arc::from(name.as_str()),
+            writers: WriterTypes::new(
+                participant.clone(),
+                Float64::message_type_name().dds_msg_type(),
+            ),
+        })
+    }
+
+    /// Takes tensions until the task is dropped.
+    pub async fn run(mut self, tap: TapPoint, events: mpsc::Sender<InputEvent>) {
+        let stream = self.subscription.async_stream();
+        futures::pin_mut!(stream);
+        while let Some(r) = stream.next().await {
+            let malformed = |reason: String| InputEvent::Malformed {
+                source: Arc::clone(&self.source),
+                type_name: Float64::TYPE_NAME,
+                reason,
+            };
+            let (msg, info) = match r {
+                Ok(x) => x,
+                Err(e) => {
+                    let _ = events.send(malformed(e.to_string())).await;
+                    continue;
+                }
+            };
+            if let Some(found) = self.writers.mismatch(info.publisher_gid()) {
+                let _ = events.send(malformed(self.writers.reason(&found))).await;
+                continue;
+            }
+            let sent_ns = info
+                .source_timestamp()
+                .and_then(|t| u64::try_from(t.to_nanos()).ok())
+                .filter(|t| *t > 0);
+            tap.message(&self.topic, &msg, sent_ns);
+            let stamp_ns = i64::try_from(sent_ns.unwrap_or_else(now_ns)).unwrap_or(i64::MAX);
+            let _ = events
+                .send(InputEvent::Measured {
+                    source: Arc::clone(&self.source),
+                    reel: self.reel,
+                    tension_n: msg.data,
+                    stamp_ns,
+                })
+                .await;
+        }
+    }
+}
+
+/// All four command subscriptions and the two measured tensions, spawned on the runtime.
 pub fn spawn_all(
     node: &mut ros2_client::Node,
     participant: &rustdds::DomainParticipant,
@@ -182,5 +268,12 @@ pub fn spawn_all(
         worker.clone(),
         events.clone(),
     )));
+    for (relative, reel) in [
+        (interface::HOIST_TENSION_MEASURED, Reel::Hoist),
+        (interface::DRAG_TENSION_MEASURED, Reel::Drag),
+    ] {
+        let input = TensionInput::create(node, participant, resolver, relative, reel)?;
+        tasks.push(tokio::spawn(input.run(tap.clone(), events.clone())));
+    }
     Ok(tasks)
 }

@@ -18,6 +18,20 @@ pub const BOOM_AZIMUTH_CMD: &str = "boom_azimuth_cmd";
 /// Subscription: all three at once (`dragline_msgs/msg/Command`).
 pub const COMMAND: &str = "command";
 
+/// Subscription: the hoist rope tension measured at the rig's hoist measuring point, N
+/// (`std_msgs/msg/Float64`).
+pub const HOIST_TENSION_MEASURED: &str = "hoist_tension_measured";
+/// Subscription: the drag rope tension measured at the rig's drag measuring point, N
+/// (`std_msgs/msg/Float64`).
+pub const DRAG_TENSION_MEASURED: &str = "drag_tension_measured";
+
+/// Latched: the loads against the rated loads and both margins to a rating, after each
+/// converged, accepted equilibrium (`dragline_msgs/msg/TightLine`).
+pub const TIGHT_LINE: &str = "~/tight_line";
+/// Latched: the payload estimated from the latest pair of measured tensions
+/// (`dragline_msgs/msg/PayloadEstimate`).
+pub const PAYLOAD_ESTIMATE: &str = "payload_estimate";
+
 /// Latched: bucket reference point and orientation (`geometry_msgs/msg/PoseStamped`).
 pub const BUCKET_POSE: &str = "bucket_pose";
 /// Latched: carry angle, rad, lip up positive (`std_msgs/msg/Float64`).
@@ -55,6 +69,16 @@ pub struct Qos {
 /// What `ros2 topic pub` offers and the command subscriptions ask: reliable, volatile, keep-last 10.
 pub const COMMAND_QOS: Qos = Qos {
     reliable: true,
+    transient_local: false,
+    depth: 10,
+    lifespan: None,
+};
+
+/// The measured-tension subscriptions: best effort, volatile, keep-last 10. A best-effort reader
+/// matches both a reliable writer (`ros2 topic pub`) and a sensor driver's best-effort
+/// `SensorDataQoS`; a tension that is lost is replaced by the next one.
+pub const MEASURED_QOS: Qos = Qos {
+    reliable: false,
     transient_local: false,
     depth: 10,
     lifespan: None,

@@ -12,12 +12,14 @@
 //! - [`inputs`]: the command subscriptions; [`service`]: `~/settle`; [`rpc`]: services in
 //!   every client layout (rmw_fastrtps, rmw_cyclonedds, basic);
 //! - [`events`]: what those two report to the publishers;
+//! - [`analysis`]: the tight line's margins and the payload estimate, beside the settle;
 //! - [`tap`]: the one point every received and published message passes through;
 //! - [`recording`]: the MCAP recorder on the tap point, its metadata and its reports;
 //! - [`run`]: startup, the event loop, shutdown on SIGINT/SIGTERM; [`error`]: why it stopped;
 //! - [`banner`]: the startup banner (what the node offers, two commands to try);
 //! - [`client`]: ROS-free clients of a running node (`dragline cmd`, `watch`, `call-settle`).
 
+pub mod analysis;
 pub mod banner;
 pub mod client;
 pub mod context;

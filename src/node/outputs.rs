@@ -6,10 +6,16 @@
 //!   once (the latched topics hold it for late joiners), a `/rosout` info line;
 //! - not converged: `state` with `report.converged` false (nothing else: the other latched
 //!   topics keep the last converged answer), a `/rosout` warning;
-//! - rejected: a `/rosout` warning naming the value and the limit, nothing else published;
-//! - `/diagnostics`: three entries, `<node>: settle`, `<node>: command` and `<node>: recorder`
-//!   (state, file, counts, drops), on every change (at most every 100 ms while retargeting) and
-//!   once a second;
+//! - then, a few ms after `state`: `~/tight_line`, the loads and both margins to a rating
+//!   (computed beside the settle: [`crate::node::analysis`]);
+//! - rejected: a `/rosout` warning naming the value and the limit (or the segment past its
+//!   rating, its load and its rating), nothing else published;
+//! - a new pair of measured tensions: `payload_estimate` once the estimate is made beside the
+//!   settle (a refused one: a `/rosout` warning and the `<node>: payload` entry WARN instead);
+//! - `/diagnostics`: `<node>: settle`, `<node>: command`, `<node>: tight line` (OK, WARN when
+//!   tight or a margin is below `tight_line_warn_margin`, ERROR past a rating) and
+//!   `<node>: recorder` (state, file, counts, drops), `<node>: payload` once tensions came, on
+//!   every change (at most every 100 ms while retargeting) and once a second;
 //! - recorder problems (queue full, unwritable directory, full disk): one `/rosout` line each;
 //! - `/tf` again at the `tf_rate` parameter, so tf listeners keep the frames;
 //! - every `/tf` through one gate, at most at the higher of the two rates: under a burst of
@@ -22,10 +28,14 @@ use std::time::{Duration, Instant};
 use crate::model::Pose;
 use crate::node::error::NodeError;
 use crate::node::events::InputEvent;
+use tokio::sync::mpsc;
+
+use crate::model::System;
+use crate::node::analysis::{self, Accepted, SideResult, TensionPair};
 use crate::node::interface::{self, Qos, LATCHED_QOS, ROSOUT_QOS, STREAM_QOS};
 use crate::node::msgs::{
     DiagnosticArray, DiagnosticStatus, EquilibriumState, Float64, Header, Log, MarkerArray,
-    PoseStamped, TFMessage, Time,
+    PayloadEstimate as PayloadEstimateMsg, PoseStamped, TFMessage, TightLine as TightLineMsg, Time,
 };
 use crate::node::names::NameResolver;
 use crate::node::publish;
@@ -34,7 +44,8 @@ use crate::node::rosout::{logger_name, Rosout};
 use crate::node::settings::{period, read, with, SharedSettings};
 use crate::node::tap::{TapPoint, TappedPublisher};
 use crate::node::worker::{Target, WorkerEvent};
-use crate::settle::{CommandUpdate, Rejection};
+use crate::rig::Reel;
+use crate::settle::{over_rating_text, CommandUpdate, Rejection};
 use crate::settle::{Equilibrium, SettleReport};
 
 /// Diagnostics are re-sent this often even when nothing changes.
@@ -60,9 +71,27 @@ pub struct Outputs {
     markers: TappedPublisher<MarkerArray>,
     tf: TappedPublisher<TFMessage>,
     diagnostics: TappedPublisher<DiagnosticArray>,
+    tight_line: TappedPublisher<TightLineMsg>,
+    payload_estimate: TappedPublisher<PayloadEstimateMsg>,
     rosout: Rosout,
     diag_settle: DiagnosticStatus,
     diag_command: DiagnosticStatus,
+    diag_tight_line: DiagnosticStatus,
+    /// `<node>: payload`, once a measured tension has come.
+    diag_payload: Option<DiagnosticStatus>,
+    /// The accepted equilibrium the analyses work at.
+    accepted: Option<Arc<Accepted>>,
+    /// The sequence number of the equilibrium whose margins are being computed.
+    margins_running: Option<u64>,
+    /// Measured tensions since the last pair: hoist, drag (N, stamp).
+    measured: [Option<(f64, i64)>; 2],
+    /// An estimate is being made; the newest pair that came meanwhile waits here.
+    estimate_running: bool,
+    estimate_waiting: Option<TensionPair>,
+    /// Where the analyses send their answers, and (until [`Outputs::side_results`] takes it)
+    /// where the loop reads them.
+    side_tx: mpsc::Sender<SideResult>,
+    side_rx: Option<mpsc::Receiver<SideResult>>,
     /// Malformed samples per command topic: how many, and the last decoder error.
     malformed: BTreeMap<String, (u64, String)>,
     recording: NodeRecording,
@@ -113,6 +142,7 @@ impl Outputs {
         };
         let node_name = resolver.node_name().to_owned();
         let hw = s.rig.name.clone();
+        let (side_tx, side_rx) = mpsc::channel(16);
         Ok(Outputs {
             state: create(node, resolver, interface::STATE, LATCHED_QOS, tap)?,
             transient: create(node, resolver, interface::TRANSIENT, STREAM_QOS, tap)?,
@@ -121,6 +151,14 @@ impl Outputs {
             markers: create(node, resolver, interface::MARKERS, LATCHED_QOS, tap)?,
             tf: create(node, resolver, interface::TF, LATCHED_QOS, tap)?,
             diagnostics: create(node, resolver, interface::DIAGNOSTICS, LATCHED_QOS, tap)?,
+            tight_line: create(node, resolver, interface::TIGHT_LINE, LATCHED_QOS, tap)?,
+            payload_estimate: create(
+                node,
+                resolver,
+                interface::PAYLOAD_ESTIMATE,
+                LATCHED_QOS,
+                tap,
+            )?,
             tensions,
             rosout: Rosout::new(
                 rosout_pub,
@@ -140,6 +178,21 @@ impl Outputs {
                 &hw,
                 vec![],
             ),
+            diag_tight_line: publish::diagnostic(
+                DiagnosticStatus::OK,
+                &format!("{node_name}: tight line"),
+                "no equilibrium yet".into(),
+                &hw,
+                vec![],
+            ),
+            diag_payload: None,
+            accepted: None,
+            margins_running: None,
+            measured: [None, None],
+            estimate_running: false,
+            estimate_waiting: None,
+            side_tx,
+            side_rx: Some(side_rx),
             malformed: BTreeMap::new(),
             recording,
             node_name,
@@ -153,6 +206,12 @@ impl Outputs {
             pending_tf: None,
             settled_count: 0,
         })
+    }
+
+    /// Where the analyses' answers arrive, for the loop to hand to [`Outputs::on_side`] (once:
+    /// later calls get `None`).
+    pub fn side_results(&mut self) -> Option<mpsc::Receiver<SideResult>> {
+        self.side_rx.take()
     }
 
     /// The logger.
@@ -273,9 +332,11 @@ impl Outputs {
             status: [
                 self.diag_settle.clone(),
                 self.diag_command.clone(),
+                self.diag_tight_line.clone(),
                 recorder,
             ]
             .into_iter()
+            .chain(self.diag_payload.clone())
             .chain(self.inputs_status())
             .collect(),
         };
@@ -334,7 +395,8 @@ impl Outputs {
             WorkerEvent::Settled {
                 target,
                 equilibrium,
-            } => self.on_settled(&target, &equilibrium).await,
+                model,
+            } => self.on_settled(&target, *equilibrium, model).await,
             WorkerEvent::NotConverged {
                 target,
                 equilibrium,
@@ -383,18 +445,27 @@ impl Outputs {
         self.send_tf(publish::tf(pose, &s, stamp)).await;
     }
 
-    /// At rest: every latched topic, `/tf`, the diagnostics and a `/rosout` info line.
-    async fn on_settled(&mut self, target: &Target, eq: &Equilibrium) {
+    /// At rest: every latched topic, `/tf`, the diagnostics and a `/rosout` info line; then
+    /// the margins start beside the settle (`~/tight_line` when they are done).
+    async fn on_settled(
+        &mut self,
+        target: &Target,
+        eq: Equilibrium,
+        model: Option<Box<(System, Vec<f64>)>>,
+    ) {
         let s = read(&self.settings);
         let stamp = Time::now();
         let pose = &eq.pose;
-        let state = publish::state(
-            &eq.command,
-            Time::from_nanos(target.stamp_ns),
-            pose,
-            &eq.report,
-            &s,
-            stamp,
+        let state = publish::with_loads(
+            publish::state(
+                &eq.command,
+                Time::from_nanos(target.stamp_ns),
+                pose,
+                &eq.report,
+                &s,
+                stamp,
+            ),
+            eq.tight_line.as_ref(),
         );
         // `state` last: a client waiting on it finds the other topics already updated.
         self.bucket_pose
@@ -437,7 +508,40 @@ impl Outputs {
                 ("preset", r.preset.clone()),
             ],
         );
+        let (level, message, values) =
+            analysis::tight_line_status(eq.tight_line.as_ref(), None, s.tight_line_warn_margin_m);
+        self.set_tight_line(level, message, values);
         self.send_diagnostics().await;
+        let over = eq
+            .tight_line
+            .as_ref()
+            .and_then(|t| t.over_rating())
+            .map(over_rating_text);
+        let accepted = Arc::new(Accepted {
+            seq: target.seq,
+            command: eq.command,
+            command_stamp: Time::from_nanos(target.stamp_ns),
+            rig: Arc::clone(&s.rig),
+            tight_line: eq.tight_line.clone(),
+            model,
+        });
+        self.accepted = Some(Arc::clone(&accepted));
+        if self.margins_running.is_none() && analysis::spawn_margins(&accepted, &self.side_tx) {
+            self.margins_running = Some(accepted.seq);
+        }
+        if let Some(text) = over {
+            // Accepted only because `over_rating` is `warn`.
+            self.rosout
+                .log(
+                    Log::WARN,
+                    &format!(
+                        "accepted past a rated load (over_rating is warn): hoist {:.4} m, drag \
+                         {:.4} m, azimuth {:.4} rad from {}: {text}",
+                        c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad, target.source
+                    ),
+                )
+                .await;
+        }
         let latency = target.accepted_at.elapsed().as_secs_f64();
         let bucket = pose.bucket_or_nan();
         self.rosout
@@ -464,13 +568,16 @@ impl Outputs {
     async fn on_not_converged(&mut self, target: &Target, eq: &Equilibrium) {
         let s = read(&self.settings);
         let stamp = Time::now();
-        let state = publish::state(
-            &eq.command,
-            Time::from_nanos(target.stamp_ns),
-            &eq.pose,
-            &eq.report,
-            &s,
-            stamp,
+        let state = publish::with_loads(
+            publish::state(
+                &eq.command,
+                Time::from_nanos(target.stamp_ns),
+                &eq.pose,
+                &eq.report,
+                &s,
+                stamp,
+            ),
+            eq.tight_line.as_ref(),
         );
         let text = state.report.message.clone();
         self.state.publish(state).await;
@@ -492,6 +599,204 @@ impl Outputs {
                 ),
             )
             .await;
+    }
+
+    fn set_tight_line(&mut self, level: u8, message: String, values: Vec<(&str, String)>) {
+        let hw = read(&self.settings).rig.name.clone();
+        self.diag_tight_line = publish::diagnostic(
+            level,
+            &format!("{}: tight line", self.node_name),
+            message,
+            &hw,
+            values,
+        );
+        self.diag_dirty = true;
+    }
+
+    fn set_payload(&mut self, level: u8, message: String, values: Vec<(&str, String)>) {
+        let hw = read(&self.settings).rig.name.clone();
+        self.diag_payload = Some(publish::diagnostic(
+            level,
+            &format!("{}: payload", self.node_name),
+            message,
+            &hw,
+            values,
+        ));
+        self.diag_dirty = true;
+    }
+
+    /// An analysis's answer: `~/tight_line` for the margins of the equilibrium still accepted
+    /// (an older one's are dropped, and the current one's started), `payload_estimate` for an
+    /// estimate.
+    pub async fn on_side(&mut self, r: SideResult) {
+        match r {
+            SideResult::Margins {
+                of,
+                margins,
+                wall_s,
+            } => {
+                self.margins_running = None;
+                let current = self.accepted.clone();
+                match current {
+                    Some(now) if now.seq == of.seq => {
+                        self.publish_margins(&of, &margins, wall_s).await
+                    }
+                    // An older equilibrium's: the current one's start now.
+                    Some(now) if analysis::spawn_margins(&now, &self.side_tx) => {
+                        self.margins_running = Some(now.seq);
+                    }
+                    _ => {}
+                }
+            }
+            SideResult::Estimate {
+                of,
+                pair,
+                result,
+                wall_s,
+            } => {
+                self.estimate_running = false;
+                self.publish_estimate(&of, pair, result, wall_s).await;
+                if let Some(next) = self.estimate_waiting.take() {
+                    self.start_estimate(next).await;
+                }
+            }
+        }
+    }
+
+    async fn publish_margins(
+        &mut self,
+        of: &Accepted,
+        margins: &crate::tight_line::Margins,
+        wall_s: f64,
+    ) {
+        let Some(t) = of.tight_line.as_ref() else {
+            return;
+        };
+        let s = read(&self.settings);
+        let msg = publish::tight_line(&of.command, of.command_stamp, t, margins, &s, Time::now());
+        self.tight_line.publish(msg).await;
+        let (level, message, mut values) =
+            analysis::tight_line_status(Some(t), Some(margins), s.tight_line_warn_margin_m);
+        values.push(("margins_wall_time_s", format!("{wall_s}")));
+        self.set_tight_line(level, message, values);
+        self.send_diagnostics().await;
+    }
+
+    /// A measured tension: checked, kept, and once both ropes have one since the last
+    /// estimate, estimated from.
+    async fn on_measured(&mut self, source: &str, reel: Reel, tension_n: f64, stamp_ns: i64) {
+        if !tension_n.is_finite() || tension_n < 0.0 {
+            let msg = format!(
+                "payload: ignored {source} = {} N: a rope tension is a finite number >= 0 N",
+                crate::ranges::show(tension_n)
+            );
+            self.set_payload(
+                DiagnosticStatus::WARN,
+                msg.clone(),
+                vec![
+                    ("source", source.to_owned()),
+                    ("value", format!("{tension_n}")),
+                ],
+            );
+            self.send_diagnostics().await;
+            self.rosout.log(Log::WARN, &msg).await;
+            return;
+        }
+        let i = match reel {
+            Reel::Hoist => 0,
+            Reel::Drag => 1,
+        };
+        self.measured[i] = Some((tension_n, stamp_ns));
+        if let [Some((h, hs)), Some((d, ds))] = self.measured {
+            self.measured = [None, None];
+            let pair = TensionPair {
+                hoist_n: h,
+                drag_n: d,
+                stamp_ns: hs.max(ds),
+            };
+            if self.estimate_running {
+                self.estimate_waiting = Some(pair);
+            } else {
+                self.start_estimate(pair).await;
+            }
+        }
+    }
+
+    async fn start_estimate(&mut self, pair: TensionPair) {
+        match self.accepted.clone() {
+            Some(of) => {
+                self.estimate_running = true;
+                analysis::spawn_estimate(&of, pair, &self.side_tx);
+            }
+            None => {
+                let msg = "payload: no equilibrium yet to estimate the payload at; the pair of \
+                           tensions is dropped"
+                    .to_owned();
+                self.set_payload(DiagnosticStatus::WARN, msg.clone(), vec![]);
+                self.send_diagnostics().await;
+                self.rosout.log(Log::WARN, &msg).await;
+            }
+        }
+    }
+
+    async fn publish_estimate(
+        &mut self,
+        of: &Accepted,
+        pair: TensionPair,
+        result: Result<Box<crate::payload::PayloadEstimate>, crate::payload::EstimateError>,
+        wall_s: f64,
+    ) {
+        let mut values: Vec<(&str, String)> = vec![
+            ("hoist_tension_n", format!("{}", pair.hoist_n)),
+            ("drag_tension_n", format!("{}", pair.drag_n)),
+            ("hoist_length_m", format!("{}", of.command.hoist_length_m)),
+            ("drag_length_m", format!("{}", of.command.drag_length_m)),
+            (
+                "boom_azimuth_rad",
+                format!("{}", of.command.boom_azimuth_rad),
+            ),
+            ("wall_time_s", format!("{wall_s}")),
+        ];
+        let e = match result {
+            Ok(e) if e.converged => e,
+            Ok(e) => {
+                let msg = format!(
+                    "payload: no estimate from hoist {} N, drag {} N: the fit did not settle \
+                     in {} iterations",
+                    pair.hoist_n, pair.drag_n, e.iterations
+                );
+                self.refused_estimate(msg, values).await;
+                return;
+            }
+            Err(why) => {
+                let msg = format!(
+                    "payload: no estimate from hoist {} N, drag {} N: {why}",
+                    pair.hoist_n, pair.drag_n
+                );
+                self.refused_estimate(msg, values).await;
+                return;
+            }
+        };
+        let msg = publish::payload_estimate(&of.command, &e, Time::from_nanos(pair.stamp_ns));
+        self.payload_estimate.publish(msg).await;
+        values.push(("mass_kg", format!("{}", e.mass_kg)));
+        values.push(("mass_sigma_kg", format!("{}", e.mass_sigma_kg)));
+        values.push(("residual_n", format!("{}", e.residual_n)));
+        self.set_payload(
+            DiagnosticStatus::OK,
+            format!(
+                "payload {:.3} kg +- {:.3} kg (1 sigma), residual {:.3} N",
+                e.mass_kg, e.mass_sigma_kg, e.residual_n
+            ),
+            values,
+        );
+        self.send_diagnostics().await;
+    }
+
+    async fn refused_estimate(&mut self, msg: String, values: Vec<(&str, String)>) {
+        self.set_payload(DiagnosticStatus::WARN, msg.clone(), values);
+        self.send_diagnostics().await;
+        self.rosout.log(Log::WARN, &msg).await;
     }
 
     /// A command the worker refused: the warning, and the last good state kept.
@@ -523,6 +828,12 @@ impl Outputs {
                 type_name,
                 reason,
             } => self.malformed(&source, type_name, reason).await,
+            InputEvent::Measured {
+                source,
+                reel,
+                tension_n,
+                stamp_ns,
+            } => self.on_measured(&source, reel, tension_n, stamp_ns).await,
             InputEvent::Log { level, msg } => self.rosout.log(level, &msg).await,
         }
     }
@@ -597,6 +908,16 @@ impl Outputs {
                 values.push(("drag_length_m", format!("{}", command.drag_length_m)));
                 values.push(("boom_azimuth_rad", format!("{}", command.boom_azimuth_rad)));
                 values.push(("reason", reason.clone()));
+            }
+            Rejection::OverRating { command, rated } => {
+                values.push(("hoist_length_m", format!("{}", command.hoist_length_m)));
+                values.push(("drag_length_m", format!("{}", command.drag_length_m)));
+                values.push(("boom_azimuth_rad", format!("{}", command.boom_azimuth_rad)));
+                values.push(("segment", rated.segment.clone()));
+                values.push(("load_n", format!("{}", rated.load_n)));
+                values.push(("rated_load_n", format!("{}", rated.rated_load_n)));
+                values.push(("ratio", format!("{}", rated.ratio)));
+                values.push(("reason", over_rating_text(rated)));
             }
         }
         if let Some(u) = update {

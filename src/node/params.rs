@@ -9,6 +9,7 @@
 //!   progress (it restarts from where it is with the new values; a new rig cold-starts at its
 //!   command), else on the next command;
 //! - `transient_rate`, `tf_rate`, `world_frame`, `frame_prefix`: at once;
+//! - `over_rating`, `tight_line_warn_margin`: from the next equilibrium on;
 //! - `initial.*`, `engine`, `service_mapping` and the recording ones (`record`, `bag_directory`,
 //!   `max_bag_size`, `max_bag_duration`): read-only after startup (set them with `-p` or a
 //!   params file).
@@ -25,11 +26,15 @@ use std::sync::Arc;
 use ros2_client::ParameterValue;
 
 use crate::node::rcl::value::ParamValue;
-use crate::node::settings::{RecordingSettings, ServiceMappingChoice, Settings};
+use crate::node::settings::{OverRating, RecordingSettings, ServiceMappingChoice, Settings};
 use crate::ranges::{self, show, Range};
 use crate::rig::{load_rig_file, reference_rig, RigError, RigSpec};
 use crate::settle::maneuver::paper_start;
 use crate::settle::{find_preset, Method, SimError};
+
+/// `tight_line_warn_margin`'s default (m): 15 cm of rope, a second or so of reeling at a
+/// model's speeds.
+pub const DEFAULT_TIGHT_LINE_WARN_MARGIN_M: f64 = 0.15;
 
 /// A parameter's value type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -408,6 +413,29 @@ pub const PARAMETERS: &[ParamDoc] = &[
             Ok(())
         }
     ),
+    string!(
+        "over_rating",
+        false,
+        "a command whose equilibrium puts a segment past its rated load: `refuse` (the default: \
+         refused like an unreachable one, naming the segment, its load and its rating) or `warn` \
+         (accepted; the tight-line diagnostics go ERROR and /rosout warns)",
+        get: |s| s.over_rating.as_str().into(),
+        set: |s, _, v| {
+            s.over_rating = OverRating::parse(v).ok_or_else(|| ParamValueError::OverRating {
+                value: v.to_owned(),
+            })?;
+            Ok(())
+        }
+    ),
+    double!(
+        "tight_line_warn_margin",
+        "m",
+        false,
+        DoubleRule::In(&ranges::TIGHT_LINE_WARN_MARGIN),
+        "the tight-line diagnostics go WARN when the smaller margin to a rated load (reeling \
+         the drag or the hoist rope in) is below this; 0: only the load factor warns",
+        |s| s.tight_line_warn_margin_m
+    ),
     ParamDoc {
         name: "record",
         kind: ParamKind::Bool,
@@ -557,6 +585,12 @@ pub enum ParamValueError {
     /// An unknown settle method.
     #[error("parameter 'engine' = {0}")]
     Engine(crate::settle::UnknownMethod),
+    /// An unknown over-rating policy.
+    #[error("parameter 'over_rating' = '{value}': must be 'refuse' or 'warn'")]
+    OverRating {
+        /// The value given.
+        value: String,
+    },
     /// An unknown service mapping.
     #[error("parameter 'service_mapping' = '{value}': must be 'cyclone' or 'enhanced'")]
     ServiceMapping {
@@ -610,6 +644,8 @@ impl Settings {
             initial: paper_start(),
             engine: Method::Static,
             service_mapping: ServiceMappingChoice::Cyclone,
+            over_rating: OverRating::Refuse,
+            tight_line_warn_margin_m: DEFAULT_TIGHT_LINE_WARN_MARGIN_M,
             recording: RecordingSettings::default(),
             settle_generation: 0,
         })

@@ -217,6 +217,9 @@ pub async fn run(
         tap.attach(Arc::new(handle));
     }
     let mut outputs = Outputs::create(&mut node, &resolver, &settings, &tap, rosout, recording)?;
+    let mut side_rx = outputs
+        .side_results()
+        .ok_or_else(|| NodeError::Io(std::io::Error::other("the analyses' channel is gone")))?;
     for name in unknown {
         outputs
             .rosout()
@@ -301,6 +304,7 @@ pub async fn run(
                 None => break SETTLE_THREAD_ENDED,
             },
             Some(ev) = input_rx.recv() => outputs.on_input(ev).await,
+            Some(r) = side_rx.recv() => outputs.on_side(r).await,
             _ = tokio::time::sleep_until(deadline) => outputs.on_timer().await,
             _ = sigint.recv() => break "SIGINT",
             _ = sigterm.recv() => break "SIGTERM",

@@ -3,9 +3,11 @@
 //! warm-started from the node's current state) and settled on a blocking thread; the node's
 //! own target, state and publications are untouched.
 //!
-//! `success` is true only for a converged, reachable equilibrium; otherwise `message` says why
-//! (the value and the limit for a bad request, the engine's reason for an unreachable one, the
-//! report for a settle that did not converge) and `state` holds the best state reached (empty
+//! `success` is true only for a converged, reachable equilibrium within the rated loads (or past
+//! one when the `over_rating` parameter is `warn`, the message saying so); otherwise `message`
+//! says why (the value and the limit for a bad request, the engine's reason for an unreachable
+//! one, the segment, its load and its rating for one past a rating, the report for a settle
+//! that did not converge) and `state` holds the best state reached (empty
 //! for a request refused before any settle). At most [`MAX_CONCURRENT`] answers are computed at
 //! once; further requests wait their turn.
 
@@ -21,11 +23,11 @@ use crate::node::interface::SERVICE_QOS;
 use crate::node::msgs::{ServiceEventInfo, SettleEvent, SettleRequest, SettleResponse, Time};
 use crate::node::publish;
 use crate::node::rpc::{Call, RpcServer};
-use crate::node::settings::{read, SharedSettings};
+use crate::node::settings::{read, OverRating, SharedSettings};
 use crate::node::tap::{TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
 use crate::settle::SettleEngine;
-use crate::settle::{Command, CommandError};
+use crate::settle::{over_rating_text, Command, CommandError};
 
 /// Service answers computed at the same time (each takes a core while it settles).
 pub const MAX_CONCURRENT: usize = 1;
@@ -158,16 +160,29 @@ impl SettleService {
         let mut eq = engine.equilibrium();
         eq.report.wall_time_s = wall_time_s;
         let stamp = Time::now();
-        let state = publish::state(&eq.command, stamp, &eq.pose, &eq.report, &settings, stamp);
-        let (success, message) = match (&eq.unreachable, eq.report.converged) {
-            (Some(u), _) => (false, format!("unreachable: {}", u.reason)),
-            (None, false) => (false, state.report.message.clone()),
-            (None, true) => (
+        let state = publish::with_loads(
+            publish::state(&eq.command, stamp, &eq.pose, &eq.report, &settings, stamp),
+            eq.tight_line.as_ref(),
+        );
+        let over = eq
+            .tight_line
+            .as_ref()
+            .filter(|_| eq.report.converged)
+            .and_then(|t| t.over_rating())
+            .map(over_rating_text);
+        let refuse = settings.over_rating == OverRating::Refuse;
+        let (success, message) = match (&eq.unreachable, eq.report.converged, over) {
+            (Some(u), _, _) => (false, format!("unreachable: {}", u.reason)),
+            (None, false, _) => (false, state.report.message.clone()),
+            (None, true, Some(text)) if refuse => (false, format!("over a rated load: {text}")),
+            (None, true, over) => (
                 true,
                 format!(
-                    "carry angle {:.2} deg; {}",
+                    "carry angle {:.2} deg; {}{}",
                     eq.pose.carry_or_nan_deg(),
-                    state.report.message
+                    state.report.message,
+                    over.map(|t| format!("; WARNING, accepted past a rated load: {t}"))
+                        .unwrap_or_default()
                 ),
             ),
         };

@@ -44,6 +44,35 @@ impl ServiceMappingChoice {
     }
 }
 
+/// `over_rating`: what the node does with a command whose equilibrium puts a segment past its
+/// rated load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OverRating {
+    /// Refuse it like an unreachable command: the last good equilibrium stays (the default).
+    Refuse,
+    /// Accept it; the `<node>: tight line` diagnostics go ERROR and `/rosout` warns.
+    Warn,
+}
+
+impl OverRating {
+    /// The parameter's spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            OverRating::Refuse => "refuse",
+            OverRating::Warn => "warn",
+        }
+    }
+
+    /// From the parameter's spelling.
+    pub fn parse(v: &str) -> Option<OverRating> {
+        match v {
+            "refuse" => Some(OverRating::Refuse),
+            "warn" => Some(OverRating::Warn),
+            _ => None,
+        }
+    }
+}
+
 /// Everything the parameters set, as plain data. Shared as [`SharedSettings`].
 #[derive(Debug, Clone)]
 pub struct Settings {
@@ -71,6 +100,11 @@ pub struct Settings {
     pub engine: Method,
     /// `service_mapping`.
     pub service_mapping: ServiceMappingChoice,
+    /// `over_rating`: refuse (default) or only warn about an equilibrium past a rated load.
+    pub over_rating: OverRating,
+    /// `tight_line_warn_margin`: the `<node>: tight line` diagnostics go WARN when the smaller
+    /// margin to a rating is below this (m).
+    pub tight_line_warn_margin_m: f64,
     /// `record`, `bag_directory`, `max_bag_size`, `max_bag_duration`.
     pub recording: RecordingSettings,
     /// Counts the run-time changes of the parameters a settle is made with (`rig_file`,

@@ -9,8 +9,9 @@
 //!   current state; a snapshot request gets a copy of the engine; the stop flag ends the loop.
 //! - While settling it emits a [`WorkerEvent::Transient`] at the `transient_rate` parameter;
 //!   at the end exactly one of `Settled`, `NotConverged` or `Rejected`. A command whose settled
-//!   state the rig cannot take (bucket below ground, slack hoist) is rejected and the engine goes
-//!   back to the last good equilibrium, as does a diverged one.
+//!   state the rig cannot take (bucket below ground, slack hoist), or that puts a segment past
+//!   its rated load (unless the `over_rating` parameter is `warn`), is rejected and the engine
+//!   goes back to the last good equilibrium, as does a diverged one.
 //! - Parameter changes of rig, preset, speeds and tolerances are picked up when a target is
 //!   taken (a new rig cold-starts at that target).
 
@@ -21,14 +22,15 @@ use std::time::{Duration, Instant};
 
 use tokio::sync::{mpsc, oneshot};
 
-use crate::model::Pose;
-use crate::node::settings::{period, read, with, SharedSettings};
+use crate::model::{Pose, System};
+use crate::node::settings::{period, read, with, OverRating, SharedSettings};
 use crate::rig::RigSpec;
 use crate::settle::{
     find_preset, merged_spec, Command, EngineFactory, Equilibrium, Outcome, SettleEngine,
     SettleReport, SimError, Transient,
 };
 use crate::settle::{CommandUpdate, Rejection};
+use crate::tight_line::Rated;
 
 fn a_started(active: &Option<Active>) -> f64 {
     active
@@ -87,12 +89,16 @@ pub enum WorkerEvent {
         /// The settle so far (`converged` false).
         report: Box<SettleReport>,
     },
-    /// At rest, reachable: the new state of the node.
+    /// At rest, reachable (and within the ratings, unless `over_rating` is `warn`): the new
+    /// state of the node.
     Settled {
         /// The target.
         target: Target,
         /// The answer (`report.wall_time_s` filled in).
         equilibrium: Box<Equilibrium>,
+        /// The engine's model and state vector at the answer, for the analyses beside it
+        /// (margins, payload estimates); `None` if the engine has none.
+        model: Option<Box<(System, Vec<f64>)>>,
     },
     /// Timed out or diverged.
     NotConverged {
@@ -101,7 +107,8 @@ pub enum WorkerEvent {
         /// The best state reached (or the last good one after a divergence).
         equilibrium: Box<Equilibrium>,
     },
-    /// Refused after the settle (unreachable), or by the engine when taking the target.
+    /// Refused after the settle (unreachable, or past a rated load), or by the engine when
+    /// taking the target.
     Rejected {
         /// The target.
         target: Target,
@@ -544,11 +551,23 @@ impl Loop {
                 target: a.target,
                 rejection,
             });
+        } else if let Some(rated) = self.refused_over_rating(&eq) {
+            let rejection = Rejection::OverRating {
+                command: eq.command,
+                rated,
+            };
+            self.restore_last_good(a.target.seq);
+            self.emit(WorkerEvent::Rejected {
+                target: a.target,
+                rejection,
+            });
         } else if eq.report.converged {
             self.last_good = Some(self.engine.boxed_clone());
+            let model = self.engine.model_state().map(Box::new);
             self.emit(WorkerEvent::Settled {
                 target: a.target,
                 equilibrium: Box::new(eq),
+                model,
             });
         } else {
             if eq.report.outcome == Outcome::Diverged {
@@ -559,6 +578,17 @@ impl Loop {
                 equilibrium: Box::new(eq),
             });
         }
+    }
+
+    /// The segment past its rating at a converged `eq`, when the `over_rating` parameter says
+    /// to refuse such a command.
+    fn refused_over_rating(&self, eq: &Equilibrium) -> Option<Rated> {
+        if !eq.report.converged
+            || with(&self.shared.settings, |s| s.over_rating) != OverRating::Refuse
+        {
+            return None;
+        }
+        eq.tight_line.as_ref()?.over_rating().cloned()
     }
 
     fn reject(&mut self, target: Target, rejection: Rejection) {
@@ -706,6 +736,7 @@ mod tests {
             WorkerEvent::Settled {
                 target,
                 equilibrium,
+                ..
             } => {
                 assert_eq!(target.seq, 1001);
                 assert_eq!(equilibrium.command.drag_length_m, 4.45);

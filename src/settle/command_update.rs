@@ -4,6 +4,7 @@
 
 use super::schedule::{Command, CommandError};
 use crate::rig::Limits;
+use crate::tight_line::Rated;
 
 /// The range the rig accepts for a command field, with its unit (`None` for other fields and
 /// for a length the rig does not reel).
@@ -82,6 +83,27 @@ pub enum Rejection {
         /// The engine's explanation.
         reason: String,
     },
+    /// The settled equilibrium puts a segment past its rated load (`tight_line`), and the node
+    /// refuses such commands (its `over_rating` parameter).
+    OverRating {
+        /// The command.
+        command: Command,
+        /// The segment past its rating, its load and its rating.
+        rated: Rated,
+    },
+}
+
+/// "the hoist_rope would carry 3698.5 N, past its rated load of 1500 N (ratio 2.47): lengthen
+/// the drag or the hoist rope": why an equilibrium past a rating is refused.
+pub fn over_rating_text(r: &Rated) -> String {
+    format!(
+        "the {} would carry {:.1} N, past its rated load of {} N (ratio {:.2}): lengthen the \
+         drag or the hoist rope",
+        r.segment,
+        r.load_n,
+        crate::ranges::show(r.rated_load_n),
+        r.ratio
+    )
 }
 
 impl Rejection {
@@ -106,6 +128,13 @@ impl Rejection {
             Rejection::Unreachable { command, reason } => format!(
                 "rejected command on {source} (hoist_length {:.4} m, drag_length {:.4} m, boom_azimuth {:.4} rad): {reason}; back to the last good state",
                 command.hoist_length_m, command.drag_length_m, command.boom_azimuth_rad
+            ),
+            Rejection::OverRating { command, rated } => format!(
+                "rejected command on {source} (hoist_length {:.4} m, drag_length {:.4} m, boom_azimuth {:.4} rad): {}; back to the last good state",
+                command.hoist_length_m,
+                command.drag_length_m,
+                command.boom_azimuth_rad,
+                over_rating_text(rated)
             ),
         }
     }

@@ -5,7 +5,7 @@
 
 use super::schedule::{Command, CommandError};
 use super::simulator::{Equilibrium, SettleReport, Simulator, Transient};
-use crate::model::Pose;
+use crate::model::{Pose, System};
 use crate::rig::{ArtificialPreset, RigSpec, SettleSpec};
 
 /// Something that settles a rig: takes a command at any time, advances in small chunks (so the
@@ -51,6 +51,12 @@ pub trait SettleEngine: Send {
 
     /// An independent copy with the same state, for answering "what if" questions.
     fn boxed_clone(&self) -> Box<dyn SettleEngine>;
+
+    /// The model and its state vector now, for analyses beside the settle (the tight line's
+    /// margins, a payload estimate warm from here). `None` for an engine without them.
+    fn model_state(&self) -> Option<(System, Vec<f64>)> {
+        None
+    }
 }
 
 impl SettleEngine for Simulator {
@@ -109,5 +115,9 @@ impl SettleEngine for Simulator {
 
     fn boxed_clone(&self) -> Box<dyn SettleEngine> {
         Box::new(self.clone())
+    }
+
+    fn model_state(&self) -> Option<(System, Vec<f64>)> {
+        Some((self.sys.clone(), self.state().to_vec()))
     }
 }

@@ -13,8 +13,8 @@ use crate::model::{
 };
 use crate::ranges::{OutOfRange, MAX_STEPS, MIN_TIME_STEP_S};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
-use crate::tight_line::{assess, TightLine};
 use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
+use crate::tight_line::{assess, TightLine};
 use serde::Serialize;
 
 /// How a settle ended.

@@ -79,6 +79,10 @@ impl SettleEngine for StaticPath {
     fn boxed_clone(&self) -> Box<dyn SettleEngine> {
         Box::new(self.clone())
     }
+
+    fn model_state(&self) -> Option<(crate::model::System, Vec<f64>)> {
+        self.sim.model_state()
+    }
 }
 
 impl StaticPath {

@@ -36,6 +36,7 @@ from cyclone_peer import (  # noqa: E402
     Quaternion_,
     Settle_Request_,
     Settle_Response_,
+    TightLine_,
     Time_,
     emit,
     qos,
@@ -189,6 +190,7 @@ def outputs(ns):
            (f"{node}/transient", EquilibriumState_, False),
            ("/tf", TFMessage_, True),
            ("/diagnostics", DiagnosticArray_, True),
+           (f"{node}/tight_line", TightLine_, True),
            ("/rosout", Log_, True)]
     out += [(f"{ns}/tension/{s}", Float64_, True) for s in SEGMENTS]
     return out
