@@ -58,6 +58,13 @@ pub enum SideResult {
         /// Wall time taken, s.
         wall_s: f64,
     },
+    /// The margins of `of` could not be computed (an internal error, caught).
+    MarginsFailed {
+        /// The equilibrium.
+        of: Arc<Accepted>,
+        /// What went wrong.
+        why: String,
+    },
     /// A payload estimate at `of`'s command.
     Estimate {
         /// The equilibrium it was made at.
@@ -85,19 +92,29 @@ pub fn spawn_margins(of: &Arc<Accepted>, tx: &mpsc::Sender<SideResult>) -> bool 
         };
         let t0 = Instant::now();
         let c = &of.command;
-        let m = margins(
-            &of.rig,
-            sys,
-            (c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad),
-            y,
-            &MarginOptions::default(),
-        );
+        // A search that fails must not take the node down, nor stop later margins.
+        let m = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            margins(
+                &of.rig,
+                sys,
+                (c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad),
+                y,
+                &MarginOptions::default(),
+            )
+        }));
         let wall_s = t0.elapsed().as_secs_f64();
-        let _ = tx.blocking_send(SideResult::Margins {
-            of: Arc::clone(&of),
-            margins: Box::new(m),
-            wall_s,
-        });
+        let answer = match m {
+            Ok(m) => SideResult::Margins {
+                of: Arc::clone(&of),
+                margins: Box::new(m),
+                wall_s,
+            },
+            Err(_) => SideResult::MarginsFailed {
+                of: Arc::clone(&of),
+                why: "the margin search failed (internal error)".into(),
+            },
+        };
+        let _ = tx.blocking_send(answer);
     });
     true
 }

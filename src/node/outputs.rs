@@ -648,6 +648,26 @@ impl Outputs {
                     _ => {}
                 }
             }
+            SideResult::MarginsFailed { of, why } => {
+                self.margins_running = None;
+                tracing::error!("margins at seq {}: {why}", of.seq);
+                let current = self.accepted.clone();
+                match current {
+                    Some(now) if now.seq == of.seq => {
+                        let t = now.tight_line.as_ref();
+                        let warn = read(&self.settings).tight_line_warn_margin_m;
+                        let (level, message, values) = analysis::tight_line_status(t, None, warn);
+                        let level = level.max(DiagnosticStatus::WARN);
+                        let message = message.replace("margins being computed", &why);
+                        self.set_tight_line(level, message, values);
+                        self.send_diagnostics().await;
+                    }
+                    Some(now) if analysis::spawn_margins(&now, &self.side_tx) => {
+                        self.margins_running = Some(now.seq);
+                    }
+                    _ => {}
+                }
+            }
             SideResult::Estimate {
                 of,
                 pair,
