@@ -9,7 +9,8 @@
 //!   good state still latched, and `~/settle` refuses it too; with `-p over_rating:=warn` the
 //!   same command is accepted and the tight-line entry goes ERROR;
 //! - a pair of tensions measured for a known payload gives a `payload_estimate` whose mass is
-//!   within 3σ of it; a NaN tension gives a `/rosout` warning and no estimate.
+//!   within 3σ of it; a NaN tension gives a `/rosout` warning and no estimate;
+//! - the bag holds `~/tight_line`, `payload_estimate` and both measured tensions.
 //!
 //! Run inside `.ci/netns-run` (the test refuses to open DDS elsewhere).
 #![cfg(all(feature = "cli", feature = "node"))]
@@ -270,13 +271,18 @@ fn warn_only_accepts_past_a_rating_and_the_payload_is_estimated() {
     }
     let _serial = serial();
     let domain = 93;
-    let node = NodeProcess::start_settled(
+    let bags = tempfile::Builder::new()
+        .prefix("node_tight_line")
+        .tempdir()
+        .expect("temporary directory");
+    let bag_directory = format!("bag_directory:={}", bags.path().display());
+    let mut node = NodeProcess::start_settled(
         domain,
         &[
             "node",
             "--ros-args",
             "-p",
-            "record:=false",
+            &bag_directory,
             "-p",
             "over_rating:=warn",
         ],
@@ -386,4 +392,58 @@ fn warn_only_accepts_past_a_rating_and_the_payload_is_estimated() {
          NaN: {}",
         t[0], t[1], truth.mass_kg, nan["rosout"]["msg"]
     );
+
+    // Everything new is in the bag, with its type.
+    node.signal("INT");
+    let status = node.wait_exit(Duration::from_secs(10)).expect("exited");
+    assert!(status.success(), "{status}: {}", node.stderr_text());
+    let info = bag_info(bags.path());
+    for (topic, ty) in [
+        (
+            "/dragline/dragline_equilibrium/tight_line",
+            "dragline_msgs/msg/TightLine",
+        ),
+        (
+            "/dragline/payload_estimate",
+            "dragline_msgs/msg/PayloadEstimate",
+        ),
+        ("/dragline/hoist_tension_measured", "std_msgs/msg/Float64"),
+        ("/dragline/drag_tension_measured", "std_msgs/msg/Float64"),
+    ] {
+        assert!(
+            info.lines().any(|l| l.contains(topic) && l.contains(ty)),
+            "{topic} ({ty}) not in the bag:\n{info}"
+        );
+    }
+}
+
+/// `dragline bag-info` of the one MCAP file the node wrote under `dir`.
+fn bag_info(dir: &std::path::Path) -> String {
+    let mut files = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d)
+            .expect("read the bag directory")
+            .flatten()
+        {
+            let p = e.path();
+            if p.is_dir() {
+                todo.push(p);
+            } else if p.extension().is_some_and(|x| x == "mcap") {
+                files.push(p);
+            }
+        }
+    }
+    assert_eq!(files.len(), 1, "{files:?}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dragline"))
+        .arg("bag-info")
+        .arg(&files[0])
+        .output()
+        .expect("run dragline bag-info");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
