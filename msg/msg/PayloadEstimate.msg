@@ -8,7 +8,8 @@
 # had one); frame_id is not used.
 std_msgs/Header header
 
-# The command (the node's accepted equilibrium) the estimate was made at.
+# The command (the node's accepted equilibrium) the estimate was made at; its stamp is the
+# command's.
 Command command
 
 # The measured tensions, N, and the 1 sigma each was weighed with, N.

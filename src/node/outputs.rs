@@ -797,7 +797,12 @@ impl Outputs {
                 return;
             }
         };
-        let msg = publish::payload_estimate(&of.command, &e, Time::from_nanos(pair.stamp_ns));
+        let msg = publish::payload_estimate(
+            &of.command,
+            of.command_stamp,
+            &e,
+            Time::from_nanos(pair.stamp_ns),
+        );
         self.payload_estimate.publish(msg).await;
         values.push(("mass_kg", format!("{}", e.mass_kg)));
         values.push(("mass_sigma_kg", format!("{}", e.mass_sigma_kg)));

@@ -264,11 +264,17 @@ pub fn command_msg(command: &Command, stamp: Time) -> CommandMsg {
     }
 }
 
-/// `payload_estimate`: the estimate at `command`, stamped `stamp` (the later measurement's).
-pub fn payload_estimate(command: &Command, e: &Estimate, stamp: Time) -> PayloadEstimateMsg {
+/// `payload_estimate`: the estimate at `command` (stamped `command_stamp`), stamped `stamp`
+/// (the later measurement's).
+pub fn payload_estimate(
+    command: &Command,
+    command_stamp: Time,
+    e: &Estimate,
+    stamp: Time,
+) -> PayloadEstimateMsg {
     PayloadEstimateMsg {
         header: header("", stamp),
-        command: command_msg(command, stamp),
+        command: command_msg(command, command_stamp),
         hoist_tension_measured: e.measured_n[0],
         drag_tension_measured: e.measured_n[1],
         hoist_sigma: e.sigma_n[0],
