@@ -14,7 +14,7 @@ use tokio::sync::mpsc;
 
 use crate::node::error::NodeError;
 use crate::node::events::InputEvent;
-use crate::node::interface::{self, COMMAND_QOS, MEASURED_QOS};
+use crate::node::interface::{self, Qos, COMMAND_QOS, MEASURED_QOS};
 use crate::node::msgs::{Command as CommandMsg, Float64, MessageStamp, RosType};
 use crate::node::names::{to_ros2_client_name, NameResolver};
 use crate::node::tap::{now_ns, Direction, TapPoint, TapTopic};
@@ -66,25 +66,26 @@ impl CommandMessage for CommandMsg {
 }
 
 /// One command subscription, ready to run.
-pub struct CommandInput<M: CommandMessage> {
+/// A subscription whose messages are checked before use: decoded, and sent by a writer of the
+/// subscription's type (a writer of another type on the same name is reported, not read).
+struct Checked<M: RosType + serde::de::DeserializeOwned + 'static> {
     subscription: ros2_client::Subscription<M>,
-    kind: InputKind,
     topic: TapTopic,
     source: Arc<str>,
     writers: WriterTypes,
 }
 
-impl<M: CommandMessage + 'static> CommandInput<M> {
-    /// Subscribes to the node-relative topic `relative`.
-    pub fn create(
+impl<M: RosType + serde::de::DeserializeOwned + serde::Serialize + 'static> Checked<M> {
+    /// Subscribes to the node-relative topic `relative` with `qos`.
+    fn create(
         node: &mut ros2_client::Node,
         participant: &rustdds::DomainParticipant,
         resolver: &NameResolver,
         relative: &str,
-        kind: InputKind,
-    ) -> Result<CommandInput<M>, NodeError> {
+        qos: Qos,
+    ) -> Result<Checked<M>, NodeError> {
         let name = resolver.resolve_topic(relative)?;
-        let profile = COMMAND_QOS.ros2_client();
+        let profile = qos.ros2_client();
         let topic = node
             .create_topic(
                 &to_ros2_client_name(&name)?,
@@ -95,21 +96,20 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
         let subscription = node
             .create_subscription::<M>(&topic, Some(profile))
             .map_err(|e| NodeError::create(&name, e))?;
-        Ok(CommandInput {
+        Ok(Checked {
             subscription,
-            kind,
-            topic: TapTopic::new::<M>(&name, COMMAND_QOS, Direction::Received),
+            topic: TapTopic::new::<M>(&name, qos, Direction::Received),
             source: Arc::from(name.as_str()),
             writers: WriterTypes::new(participant.clone(), M::message_type_name().dds_msg_type()),
         })
     }
 
-    /// Takes messages until the task is dropped.
-    pub async fn run(
+    /// Calls `take(message, sender's source timestamp in ns)` for every message that passes
+    /// the checks, reporting the others on `events` as malformed, until the task is dropped.
+    async fn each<F: FnMut(M, Option<u64>) -> Option<InputEvent>>(
         mut self,
-        tap: TapPoint,
-        worker: WorkerHandle,
-        events: mpsc::Sender<InputEvent>,
+        events: &mpsc::Sender<InputEvent>,
+        mut take: F,
     ) {
         let stream = self.subscription.async_stream();
         futures::pin_mut!(stream);
@@ -134,32 +134,64 @@ impl<M: CommandMessage + 'static> CommandInput<M> {
                 .source_timestamp()
                 .and_then(|t| u64::try_from(t.to_nanos()).ok())
                 .filter(|t| *t > 0);
-            // Publish time: the message's own stamp, else the sender's source timestamp.
-            let stamp = msg.stamp_ns().or(sent_ns);
-            tap.message(&self.topic, &msg, stamp);
-            let update = msg.update(self.kind);
-            let stamp = i64::try_from(stamp.unwrap_or_else(now_ns)).unwrap_or(i64::MAX);
-            if let Err(rejection) = worker.submit(update, Arc::clone(&self.source), stamp) {
-                let _ = events
-                    .send(InputEvent::Rejected {
-                        source: Arc::clone(&self.source),
-                        update,
-                        stamp_ns: stamp,
-                        rejection,
-                    })
-                    .await;
+            if let Some(event) = take(msg, sent_ns) {
+                let _ = events.send(event).await;
             }
         }
     }
 }
 
+pub struct CommandInput<M: CommandMessage + 'static> {
+    input: Checked<M>,
+    kind: InputKind,
+}
+
+impl<M: CommandMessage + 'static> CommandInput<M> {
+    pub fn create(
+        node: &mut ros2_client::Node,
+        participant: &rustdds::DomainParticipant,
+        resolver: &NameResolver,
+        relative: &str,
+        kind: InputKind,
+    ) -> Result<CommandInput<M>, NodeError> {
+        Ok(CommandInput {
+            input: Checked::create(node, participant, resolver, relative, COMMAND_QOS)?,
+            kind,
+        })
+    }
+
+    /// Takes messages until the task is dropped.
+    pub async fn run(self, tap: TapPoint, worker: WorkerHandle, events: mpsc::Sender<InputEvent>) {
+        let (topic, source, kind) = (
+            self.input.topic.clone(),
+            Arc::clone(&self.input.source),
+            self.kind,
+        );
+        self.input
+            .each(&events, |msg, sent_ns| {
+                // Publish time: the message's own stamp, else the sender's source timestamp.
+                let stamp = msg.stamp_ns().or(sent_ns);
+                tap.message(&topic, &msg, stamp);
+                let update = msg.update(kind);
+                let stamp = i64::try_from(stamp.unwrap_or_else(now_ns)).unwrap_or(i64::MAX);
+                worker
+                    .submit(update, Arc::clone(&source), stamp)
+                    .err()
+                    .map(|rejection| InputEvent::Rejected {
+                        source: Arc::clone(&source),
+                        update,
+                        stamp_ns: stamp,
+                        rejection,
+                    })
+            })
+            .await;
+    }
+}
+
 /// One measured-tension subscription, ready to run.
 pub struct TensionInput {
-    subscription: ros2_client::Subscription<Float64>,
+    input: Checked<Float64>,
     reel: Reel,
-    topic: TapTopic,
-    source: Arc<str>,
-    writers: WriterTypes,
 }
 
 impl TensionInput {
@@ -171,66 +203,31 @@ impl TensionInput {
         relative: &str,
         reel: Reel,
     ) -> Result<TensionInput, NodeError> {
-        let name = resolver.resolve_topic(relative)?;
-        let profile = MEASURED_QOS.ros2_client();
-        let topic = node
-            .create_topic(
-                &to_ros2_client_name(&name)?,
-                Float64::message_type_name(),
-                &profile,
-            )
-            .map_err(|e| NodeError::create(&name, e))?;
-        let subscription = node
-            .create_subscription::<Float64>(&topic, Some(profile))
-            .map_err(|e| NodeError::create(&name, e))?;
         Ok(TensionInput {
-            subscription,
+            input: Checked::create(node, participant, resolver, relative, MEASURED_QOS)?,
             reel,
-            topic: TapTopic::new::<Float64>(&name, MEASURED_QOS, Direction::Received),
-            source: Arc::from(name.as_str()),
-            writers: WriterTypes::new(
-                participant.clone(),
-                Float64::message_type_name().dds_msg_type(),
-            ),
         })
     }
 
     /// Takes tensions until the task is dropped.
-    pub async fn run(mut self, tap: TapPoint, events: mpsc::Sender<InputEvent>) {
-        let stream = self.subscription.async_stream();
-        futures::pin_mut!(stream);
-        while let Some(r) = stream.next().await {
-            let malformed = |reason: String| InputEvent::Malformed {
-                source: Arc::clone(&self.source),
-                type_name: Float64::TYPE_NAME,
-                reason,
-            };
-            let (msg, info) = match r {
-                Ok(x) => x,
-                Err(e) => {
-                    let _ = events.send(malformed(e.to_string())).await;
-                    continue;
-                }
-            };
-            if let Some(found) = self.writers.mismatch(info.publisher_gid()) {
-                let _ = events.send(malformed(self.writers.reason(&found))).await;
-                continue;
-            }
-            let sent_ns = info
-                .source_timestamp()
-                .and_then(|t| u64::try_from(t.to_nanos()).ok())
-                .filter(|t| *t > 0);
-            tap.message(&self.topic, &msg, sent_ns);
-            let stamp_ns = i64::try_from(sent_ns.unwrap_or_else(now_ns)).unwrap_or(i64::MAX);
-            let _ = events
-                .send(InputEvent::Measured {
-                    source: Arc::clone(&self.source),
-                    reel: self.reel,
+    pub async fn run(self, tap: TapPoint, events: mpsc::Sender<InputEvent>) {
+        let (topic, source, reel) = (
+            self.input.topic.clone(),
+            Arc::clone(&self.input.source),
+            self.reel,
+        );
+        self.input
+            .each(&events, |msg, sent_ns| {
+                tap.message(&topic, &msg, sent_ns);
+                let stamp_ns = i64::try_from(sent_ns.unwrap_or_else(now_ns)).unwrap_or(i64::MAX);
+                Some(InputEvent::Measured {
+                    source: Arc::clone(&source),
+                    reel,
                     tension_n: msg.data,
                     stamp_ns,
                 })
-                .await;
-        }
+            })
+            .await;
     }
 }
 
