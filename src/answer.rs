@@ -5,7 +5,7 @@ use crate::model::System;
 use crate::rig::{ArtificialPreset, RigSpec};
 use crate::settle::{Command, Equilibrium, Method, RestCheck, SimError, Simulator};
 use crate::statics::StaticOptions;
-use crate::tight_line::{margins, MarginOptions, Margins, Rated};
+use crate::tight_line::{margins, MarginOptions, Margins};
 use crate::wall::WallBudget;
 
 /// How an answer ended.
@@ -112,17 +112,8 @@ pub fn verdict(eq: &Equilibrium) -> Verdict {
     } else if let Some(u) = &eq.unreachable {
         Verdict::Unreachable(format!("command refused: {}", u.reason))
     } else if let Some(over) = eq.tight_line.as_ref().and_then(|t| t.over_rating()) {
-        Verdict::OverRating(format!("command refused: {}", over_rating_text(over)))
+        Verdict::OverRating(format!("command refused: {}", over.refusal()))
     } else {
         Verdict::Converged
     }
-}
-
-/// What a segment past its rating says: which, its load, its rating and what to do.
-pub fn over_rating_text(r: &Rated) -> String {
-    format!(
-        "the {} would carry {:.1} N, past its rated load of {} N (ratio {:.2}): lengthen the \
-         drag or the hoist rope",
-        r.segment, r.load_n, r.rated_load_n, r.ratio
-    )
 }

@@ -66,6 +66,22 @@ pub struct TightLine {
     pub segments: Vec<SegmentLoad>,
 }
 
+impl Rated {
+    /// "the hoist_rope would carry 3698.5 N, past its rated load of 1500 N (ratio 2.47):
+    /// lengthen the drag or the hoist rope": why an equilibrium past a rating is refused, for
+    /// the command line, the Python package and the node alike.
+    pub fn refusal(&self) -> String {
+        format!(
+            "the {} would carry {:.1} N, past its rated load of {} N (ratio {:.2}): lengthen the \
+             drag or the hoist rope",
+            self.segment,
+            self.load_n,
+            crate::ranges::show(self.rated_load_n),
+            self.ratio
+        )
+    }
+}
+
 impl TightLine {
     /// The segment past its rating, if one is.
     pub fn over_rating(&self) -> Option<&Rated> {

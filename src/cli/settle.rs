@@ -359,7 +359,7 @@ fn print_ratings(eq: &Equilibrium, margins: Option<&Margins>) {
         t.largest_rate_drag_n_per_m
     );
     if let Some(over) = t.over_rating() {
-        println!("OVER RATING: {}", answer::over_rating_text(over));
+        println!("OVER RATING: {}", over.refusal());
     }
     if let Some(m) = margins {
         for margin in [&m.drag, &m.hoist] {

@@ -15,7 +15,7 @@ use crate::model::System;
 use crate::node::msgs::{DiagnosticStatus, Time};
 use crate::payload::{estimate, EstimateError, Measured, PayloadEstimate};
 use crate::rig::RigSpec;
-use crate::settle::{over_rating_text, Command};
+use crate::settle::Command;
 use crate::tight_line::{margins, MarginEnd, MarginOptions, Margins, TightLine};
 
 /// The node's accepted equilibrium, as the analyses need it.
@@ -227,7 +227,7 @@ pub fn tight_line_status(
         None => "margins being computed".into(),
     };
     if let Some(over) = t.over_rating() {
-        return (DiagnosticStatus::ERROR, over_rating_text(over), values);
+        return (DiagnosticStatus::ERROR, over.refusal(), values);
     }
     if t.tight {
         return (

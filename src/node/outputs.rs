@@ -45,7 +45,7 @@ use crate::node::settings::{period, read, with, SharedSettings};
 use crate::node::tap::{TapPoint, TappedPublisher};
 use crate::node::worker::{Target, WorkerEvent};
 use crate::rig::Reel;
-use crate::settle::{over_rating_text, CommandUpdate, Rejection};
+use crate::settle::{CommandUpdate, Rejection};
 use crate::settle::{Equilibrium, SettleReport};
 
 /// Diagnostics are re-sent this often even when nothing changes.
@@ -516,7 +516,7 @@ impl Outputs {
             .tight_line
             .as_ref()
             .and_then(|t| t.over_rating())
-            .map(over_rating_text);
+            .map(crate::tight_line::Rated::refusal);
         let accepted = Arc::new(Accepted {
             seq: target.seq,
             command: eq.command,
@@ -942,7 +942,7 @@ impl Outputs {
                 values.push(("load_n", format!("{}", rated.load_n)));
                 values.push(("rated_load_n", format!("{}", rated.rated_load_n)));
                 values.push(("ratio", format!("{}", rated.ratio)));
-                values.push(("reason", over_rating_text(rated)));
+                values.push(("reason", rated.refusal()));
             }
         }
         if let Some(u) = update {

@@ -421,7 +421,7 @@ pub const PARAMETERS: &[ParamDoc] = &[
          (accepted; the tight-line diagnostics go ERROR and /rosout warns)",
         get: |s| s.over_rating.as_str().into(),
         set: |s, _, v| {
-            s.over_rating = OverRating::parse(v).ok_or_else(|| ParamValueError::OverRating {
+            s.over_rating = v.parse::<OverRating>().ok().ok_or_else(|| ParamValueError::OverRating {
                 value: v.to_owned(),
             })?;
             Ok(())

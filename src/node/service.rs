@@ -27,7 +27,7 @@ use crate::node::settings::{read, OverRating, SharedSettings};
 use crate::node::tap::{TapPoint, TapTopic};
 use crate::node::worker::WorkerHandle;
 use crate::settle::SettleEngine;
-use crate::settle::{over_rating_text, Command, CommandError};
+use crate::settle::{Command, CommandError};
 
 /// Service answers computed at the same time (each takes a core while it settles).
 pub const MAX_CONCURRENT: usize = 1;
@@ -169,7 +169,7 @@ impl SettleService {
             .as_ref()
             .filter(|_| eq.report.converged)
             .and_then(|t| t.over_rating())
-            .map(over_rating_text);
+            .map(crate::tight_line::Rated::refusal);
         let refuse = settings.over_rating == OverRating::Refuse;
         let (success, message) = match (&eq.unreachable, eq.report.converged, over) {
             (Some(u), _, _) => (false, format!("unreachable: {}", u.reason)),

@@ -45,33 +45,8 @@ impl ServiceMappingChoice {
 }
 
 /// `over_rating`: what the node does with a command whose equilibrium puts a segment past its
-/// rated load.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OverRating {
-    /// Refuse it like an unreachable command: the last good equilibrium stays (the default).
-    Refuse,
-    /// Accept it; the `<node>: tight line` diagnostics go ERROR and `/rosout` warns.
-    Warn,
-}
-
-impl OverRating {
-    /// The parameter's spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            OverRating::Refuse => "refuse",
-            OverRating::Warn => "warn",
-        }
-    }
-
-    /// From the parameter's spelling.
-    pub fn parse(v: &str) -> Option<OverRating> {
-        match v {
-            "refuse" => Some(OverRating::Refuse),
-            "warn" => Some(OverRating::Warn),
-            _ => None,
-        }
-    }
-}
+/// rated load (the command line's `--over-rating` too).
+pub use crate::tight_line::OverRating;
 
 /// Everything the parameters set, as plain data. Shared as [`SharedSettings`].
 #[derive(Debug, Clone)]

@@ -93,19 +93,6 @@ pub enum Rejection {
     },
 }
 
-/// "the hoist_rope would carry 3698.5 N, past its rated load of 1500 N (ratio 2.47): lengthen
-/// the drag or the hoist rope": why an equilibrium past a rating is refused.
-pub fn over_rating_text(r: &Rated) -> String {
-    format!(
-        "the {} would carry {:.1} N, past its rated load of {} N (ratio {:.2}): lengthen the \
-         drag or the hoist rope",
-        r.segment,
-        r.load_n,
-        crate::ranges::show(r.rated_load_n),
-        r.ratio
-    )
-}
-
 impl Rejection {
     /// One line naming the value and the limit (`limits`: the rig's, to name the range even
     /// when the value is NaN or infinite).
@@ -134,7 +121,7 @@ impl Rejection {
                 command.hoist_length_m,
                 command.drag_length_m,
                 command.boom_azimuth_rad,
-                over_rating_text(rated)
+                rated.refusal()
             ),
         }
     }

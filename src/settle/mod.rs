@@ -16,7 +16,7 @@ pub mod static_path;
 pub mod time_factor;
 
 pub use crate::model::{unreachable, Unreachable};
-pub use command_update::{limit_text, over_rating_text, CommandUpdate, Rejection};
+pub use command_update::{limit_text, CommandUpdate, Rejection};
 pub use engine::SettleEngine;
 pub use factory::{dynamic_relaxation, merged_spec, static_path, EngineFactory};
 pub use method::{Method, UnknownMethod};
