@@ -1,7 +1,6 @@
 //! One command's answer from a cold start, under a wall-clock budget: what `dragline settle`
 //! prints and the Python package's `settle` returns, from one place so they cannot disagree.
 
-use crate::model::System;
 use crate::rig::{ArtificialPreset, RigSpec};
 use crate::settle::{Command, Equilibrium, Method, RestCheck, SimError, Simulator};
 use crate::statics::StaticOptions;
@@ -59,13 +58,10 @@ pub fn settle_with_margins(
 ) -> Result<(Equilibrium, Option<Margins>), SimError> {
     let (eq, sim) = settle_simulator(rig, preset, cmd, method, max_wall_s, progress)?;
     let margins = (eq.report.converged && eq.unreachable.is_none()).then(|| {
-        let sys = System::new(sim.rig(), None);
-        let mut sys = sys;
-        sys.set_payload(&eq.payload, sim.rig());
         let c = &eq.command;
         margins(
             sim.rig(),
-            &sys,
+            &sim.sys,
             (c.hoist_length_m, c.drag_length_m, c.boom_azimuth_rad),
             sim.state(),
             &MarginOptions::default(),

@@ -250,11 +250,9 @@ struct Contour<'a> {
 
 impl<'a> Contour<'a> {
     fn new(rig: &'a RigSpec, sim: &Simulator, hoist_m: f64, azimuth_rad: f64) -> Contour<'a> {
-        let mut sys = System::new(rig, None);
-        sys.set_payload(&sim.payload(), rig);
         Contour {
             rig,
-            sys,
+            sys: sim.sys.clone(),
             hoist_m,
             azimuth_rad,
             last: None,

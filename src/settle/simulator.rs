@@ -760,11 +760,6 @@ impl Simulator {
         self.good.copy_from_slice(y);
     }
 
-    /// The payload in the bucket now.
-    pub fn payload(&self) -> Payload {
-        self.sys.payload
-    }
-
     /// The drive (prescribed inputs, f_T = 0) at the current time.
     pub fn current_drive(&self) -> Drive {
         self.drive(self.t_s, 0.0)
