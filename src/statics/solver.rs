@@ -6,8 +6,12 @@
 //!   three iterations. After every step each strand's beads are placed on its discrete
 //!   catenary (`Equations::place_strands`), so the step of the bodies and sheaves is Newton's on
 //!   the problem with the beads eliminated: a chain moved sideways no longer stretches its stiff
-//!   links by the square of the move. It gives up after three iterations that do not halve the
-//!   residual norm: far from the solution the bodies' own swing makes its steps poor.
+//!   links by the square of the move. The line search is non-monotone: a step is measured
+//!   against the largest of the last three residual norms, not the last one. Near a stiff
+//!   element that is just taut the norm can stall for an iteration while the distance to the
+//!   solution still falls fourfold (seen after a 0.5 ft drag step), and a monotone search
+//!   refused those steps. It gives up after five iterations that do not halve the residual
+//!   norm: far from the solution the bodies' own swing makes its steps poor.
 //! - The robust path, for a slack cold start or when Newton gives up:
 //!   1. minimise the potential energy (gravity + ½·c·K_s·max(0, e)²) by Levenberg–Marquardt:
 //!      the Hessian −½(J + Jᵀ) plus μ·D (D the lumped mass matrix), μ raised until the step is
@@ -76,8 +80,14 @@ pub const SOFT_STIFFNESS_FACTORS: [f64; 2] = [1e-2, 1e-1];
 const MIN_LINE_SEARCH: f64 = 1.0 / 1024.0;
 /// Armijo constant of Newton's line search.
 const ARMIJO: f64 = 1e-4;
-/// Newton gives up after this many iterations that do not halve the residual norm.
-const POOR_NEWTON_ITERATIONS: usize = 3;
+/// Newton gives up after this many iterations that do not halve the residual norm. With
+/// three, a 0.5 ft drag step from the previous equilibrium moved along its tangent
+/// (`solve_from`) went down the robust path (13 iterations, 4 of them energy ones at about
+/// four times Newton's cost) where Newton alone converges in 11.
+const POOR_NEWTON_ITERATIONS: usize = 5;
+/// Newton's line search accepts a step that lowers the largest of this many latest residual
+/// norms (a non-monotone search; 1 is the classical monotone one).
+const MERIT_MEMORY: usize = 3;
 /// Below this relative residual Newton's failure is taken as final (round-off, not distance).
 const NEAR: f64 = 1e-6;
 /// Relative residual (sheave imbalance aside) at which a softened minimisation hands over (the
@@ -250,6 +260,7 @@ fn newton(
     eq.place_strands(&mut p.cfg);
     let (mut r, mut res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
     let mut m = merit(&r, &w);
+    let mut recent = vec![m];
     let mut poor = 0;
     for k in 0.. {
         let (worst, rel) = res.worst(eq.sys);
@@ -268,13 +279,18 @@ fn newton(
             return false;
         };
         dz *= step_cap(eq, &dz, opts);
+        let reference = recent
+            .iter()
+            .rev()
+            .take(MERIT_MEMORY)
+            .fold(m, |a, &b| a.max(b));
         let mut alpha = 1.0;
         let accepted = loop {
             let mut trial = eq.retract(&p.cfg, (&dz * alpha).as_slice());
             eq.place_strands(&mut trial);
             let (rt, _) = eq.evaluate(&trial, None);
             let mt = merit(&rt, &w);
-            if mt.is_finite() && mt <= (1.0 - ARMIJO * alpha) * m {
+            if mt.is_finite() && mt <= (1.0 - ARMIJO * alpha) * reference {
                 break Some((trial, mt));
             }
             alpha *= 0.5;
@@ -291,6 +307,7 @@ fn newton(
         p.cfg = trial;
         (r, res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
         m = merit(&r, &w);
+        recent.push(m);
         p.history.push(res.relative(eq.sys));
     }
     false
