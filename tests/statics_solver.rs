@@ -4,7 +4,9 @@
 use dragline::model::{Drive, System};
 use dragline::rig::{reference_rig, Payload, RigSpec, RopeLength};
 use dragline::settle::{Command, Simulator};
-use dragline::statics::{solve, solve_cold, StaticError, StaticOptions, StaticSolution};
+use dragline::statics::{
+    solve, solve_cold, solve_from, StaticError, StaticOptions, StaticSolution,
+};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::time::Instant;
 
@@ -155,6 +157,76 @@ fn small_steps_from_an_equilibrium_take_newton_alone() {
         );
         assert_equilibrium(&sys, &d, &sol, &format!("{step_ft} ft"));
     }
+}
+
+/// The next equilibrium from the last one (`solve_from`): the guess moved along the solution
+/// path reaches the cold solution by Newton alone, where the unmoved guess needs the robust
+/// path, on the paper's 0.5 ft drag step both ways, a step of both ropes, and a turn of the
+/// boom (which moves the equilibrium rigidly: nothing is left for Newton to do).
+#[test]
+fn the_next_equilibrium_from_the_last_takes_newton_alone() {
+    let sys = System::new(&reference_rig(), None);
+    let opts = StaticOptions::default();
+    let (h, l) = (26.25 * FT, 14.6 * FT);
+    let cases = [
+        (
+            "drag 14.6 -> 14.1 ft",
+            drive(h, l, 0.0),
+            drive(h, 14.1 * FT, 0.0),
+        ),
+        (
+            "drag 14.1 -> 14.6 ft",
+            drive(h, 14.1 * FT, 0.0),
+            drive(h, l, 0.0),
+        ),
+        (
+            "hoist +0.5 ft, drag -0.3 ft",
+            drive(h, l, 0.0),
+            drive(h + 0.5 * FT, l - 0.3 * FT, 0.0),
+        ),
+        ("azimuth 0 -> 0.3 rad", drive(h, l, 0.0), drive(h, l, 0.3)),
+    ];
+    for (what, from, to) in cases {
+        let last = solve_cold(&sys, &from, &opts).expect("cold at the start");
+        let next = solve_from(&sys, &from, &last.state, &to, &opts).expect("solve_from");
+        let plain = solve(&sys, &to, &last.state, &opts).expect("plain warm solve");
+        let cold = solve_cold(&sys, &to, &opts).expect("cold at the end");
+        println!(
+            "{what}: {} iterations moved, {} unmoved ({:?})",
+            next.iterations, plain.iterations, plain.phases
+        );
+        assert_equilibrium(&sys, &to, &next, what);
+        let (dp, da) = difference(&sys, &next.state, &cold.state);
+        assert!(
+            dp < 1e-6 && da < 1e-4,
+            "{what}: {dp:e} m, {da:e}° from cold"
+        );
+        assert!(
+            !next.phases.robust && next.iterations <= 11,
+            "{what}: {} iterations, {:?}",
+            next.iterations,
+            next.phases
+        );
+        assert!(
+            next.iterations < plain.iterations,
+            "{what}: no faster than unmoved"
+        );
+    }
+    let turned = solve_from(
+        &sys,
+        &drive(h, l, 0.0),
+        &solve_cold(&sys, &drive(h, l, 0.0), &opts)
+            .expect("cold")
+            .state,
+        &drive(h, l, 0.3),
+        &opts,
+    )
+    .expect("turned");
+    assert_eq!(
+        turned.iterations, 0,
+        "a turn is exact: {:?}",
+        turned.history
+    );
 }
 
 #[test]

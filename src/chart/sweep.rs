@@ -6,7 +6,7 @@ use crate::model::System;
 use crate::ranges::DEFAULT_MAX_WALL_S;
 use crate::rig::{ArtificialPreset, Payload, Reel, RigSpec, SettleSpec};
 use crate::settle::{Command, CommandError, Method, RestCheck, SimError, Simulator};
-use crate::statics::{solve, StaticOptions};
+use crate::statics::{solve_from, StaticOptions};
 use crate::tight_line::{margin, MarginEnd, MarginOptions};
 use crate::units::FT;
 use crate::wall::WallBudget;
@@ -285,8 +285,16 @@ impl<'a> Contour<'a> {
         if m.end != MarginEnd::Rating || m.to_length_m < over.0 {
             return None;
         }
+        let from = self.sys.held(self.hoist_m, under.0, self.azimuth_rad);
         let drive = self.sys.held(self.hoist_m, m.to_length_m, self.azimuth_rad);
-        let sol = solve(&self.sys, &drive, &under.2, &StaticOptions::default()).ok()?;
+        let sol = solve_from(
+            &self.sys,
+            &from,
+            &under.2,
+            &drive,
+            &StaticOptions::default(),
+        )
+        .ok()?;
         let pose = self.sys.pose(&drive, &sol.state, &mut self.sys.scratch());
         Some(RatingCrossing {
             drag_m: m.to_length_m,

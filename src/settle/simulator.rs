@@ -13,7 +13,7 @@ use crate::model::{
 };
 use crate::ranges::{OutOfRange, MAX_STEPS, MIN_TIME_STEP_S};
 use crate::rig::{ArtificialPreset, Payload, RigSpec, SettleSpec};
-use crate::statics::{certify, solve, solve_cold, Certificate, StaticOptions};
+use crate::statics::{certify, solve_cold, solve_from, Certificate, StaticOptions};
 use crate::tight_line::{assess, TightLine};
 use serde::Serialize;
 
@@ -537,7 +537,8 @@ impl Simulator {
     }
 
     /// The fast path: solve the static equilibrium of the current command directly
-    /// (`statics::solve`, Newton with a robust fallback, warm-started from the current state)
+    /// (`statics::solve_from`, Newton with a robust fallback, warm-started from the current
+    /// state moved along the solution path from where the move starts)
     /// and certify it at rest ([`RestCheck::Certificate`]): no step is taken. The report says
     /// `converged` and carries the certificate; if the solve fails or the certificate refuses,
     /// the dynamic settle continues from the state before the solve.
@@ -581,7 +582,9 @@ impl Simulator {
             target.drag_length_m,
             target.boom_azimuth_rad,
         );
-        let solved = solve(&self.sys, &drive, &self.y, opts)
+        // The state is where the move starts: moved along the solution path from there.
+        let from = self.drive(self.t_s, 0.0);
+        let solved = solve_from(&self.sys, &from, &self.y, &drive, opts)
             .or_else(|_| solve_cold(&self.sys, &drive, opts));
         let Ok(sol) = solved else {
             return false;

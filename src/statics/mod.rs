@@ -18,6 +18,9 @@
 //! - `solver`: `solve` (Newton from a guess such as a settled state or a previous equilibrium,
 //!   with a robust fallback) and `solve_cold` (from the slack start: softened energy
 //!   minimisations, then Newton).
+//! - `continuation`: `solve_from`, the next equilibrium from the last one: its guess moved along
+//!   the solution path (the tangent for the reeled lengths, a rigid turn for the azimuth)
+//!   before `solve`.
 //!
 //! ```no_run
 //! use dragline::model::{Drive, System};
@@ -29,6 +32,7 @@
 //! ```
 
 pub mod certificate;
+pub mod continuation;
 pub mod equations;
 pub mod linear;
 pub mod matrix;
@@ -38,6 +42,7 @@ pub mod solver;
 pub mod strand;
 
 pub use certificate::{certify, tangent, Certificate, Tangent};
+pub use continuation::{predict, solve_from};
 pub use equations::{Config, Equations, Residual};
 pub use linear::{Factors, Structure};
 pub use matrix::{BlockMatrix, Layout, Sink};
