@@ -1,7 +1,9 @@
 //! Static-solve benchmarks on the reference rig (`cargo bench --bench statics`):
 //! - warm: from the previous equilibrium after a 0.5 ft drag step, both ways (the paper's
 //!   example shortens the drag 14.6 → 14.1 ft at hoist 26.25 ft; paying out 14.1 → 14.6 ft
-//!   leaves the drag rope slack in the guess, the harder case);
+//!   leaves the drag rope slack in the guess, the harder case), by `solve_from` (the guess
+//!   moved along the solution path, as every command and the node solve) and, for comparison,
+//!   by `solve` from the unmoved guess;
 //! - cold: from the slack start (`solve_cold`) at the same two points;
 //! - polish: from the settled state of the dynamic simulation (Newton only);
 //! - relax: dynamic relaxation (`statics::relax`, kinetic damping, strands placed at the peaks)
@@ -19,8 +21,8 @@ use dragline::model::{Drive, System};
 use dragline::rig::reference_rig;
 use dragline::settle::{Command, Simulator};
 use dragline::statics::{
-    relax, relax_then_solve, solve, solve_cold, Damping, Placement, RelaxOptions, Relaxation,
-    StaticOptions, StaticSolution,
+    relax, relax_then_solve, solve, solve_cold, solve_from, Damping, Placement, RelaxOptions,
+    Relaxation, StaticOptions, StaticSolution,
 };
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -65,14 +67,17 @@ fn bench(c: &mut Criterion) {
     g.sample_size(30)
         .measurement_time(Duration::from_secs(5))
         .warm_up_time(Duration::from_secs(1));
-    let cases: [(&str, f64, &StaticSolution); 2] = [
-        ("warm_shorten_0.5ft", 14.1, &long),
-        ("warm_pay_out_0.5ft", 14.6, &short),
+    let cases: [(&str, f64, f64, &StaticSolution); 2] = [
+        ("shorten_0.5ft", 14.6, 14.1, &long),
+        ("pay_out_0.5ft", 14.1, 14.6, &short),
     ];
-    for (name, ft, from) in cases {
-        let d = drive(&sys, ft);
-        g.bench_function(name, |b| {
-            b.iter(|| solve(&sys, &d, black_box(&from.state), &opts).expect("warm"))
+    for (name, ft0, ft, from) in cases {
+        let (d0, d) = (drive(&sys, ft0), drive(&sys, ft));
+        g.bench_function(format!("warm_{name}"), |b| {
+            b.iter(|| solve_from(&sys, &d0, black_box(&from.state), &d, &opts).expect("warm"))
+        });
+        g.bench_function(format!("unmoved_{name}"), |b| {
+            b.iter(|| solve(&sys, &d, black_box(&from.state), &opts).expect("unmoved"))
         });
     }
     for ft in [14.6, 14.1] {
@@ -133,10 +138,16 @@ fn bench(c: &mut Criterion) {
     let (d141, d146) = (drive(&sys, 14.1), drive(&sys, 14.6));
     let mut base = [0.0; 3];
     base[0] = line("warm 14.6 -> 14.1 ft", &|| {
-        solve(&sys, &d141, &long.state, &opts).expect("warm")
+        solve_from(&sys, &d146, &long.state, &d141, &opts).expect("warm")
     });
     base[1] = line("warm 14.1 -> 14.6 ft", &|| {
-        solve(&sys, &d146, &short.state, &opts).expect("warm")
+        solve_from(&sys, &d141, &short.state, &d146, &opts).expect("warm")
+    });
+    line("unmoved 14.6 -> 14.1 ft", &|| {
+        solve(&sys, &d141, &long.state, &opts).expect("unmoved")
+    });
+    line("unmoved 14.1 -> 14.6 ft", &|| {
+        solve(&sys, &d146, &short.state, &opts).expect("unmoved")
     });
     base[2] = line("cold 14.6 ft", &|| {
         solve_cold(&sys, &d146, &opts).expect("cold")

@@ -1,7 +1,7 @@
 //! Rated loads, margins and the payload estimate on the reference rig (`cargo bench --bench
 //! tight_line`), each against the warm static solve it is built from, in the same run:
 //! - `warm_solve`: the baseline, a warm solve after shortening the drag 0.5 ft (14.6 → 14.1 ft at
-//!   hoist 26.25 ft), as in `benches/statics.rs`;
+//!   hoist 26.25 ft, `solve_from`), as in `benches/statics.rs`;
 //! - `assess`: `tight_line::assess` of the 14.1 ft equilibrium (every segment's ratio and load
 //!   rates: one factorisation, two refined solves), what every converged answer now carries;
 //! - `margins_hanging`: both margins from that equilibrium (the drag reaches its rating, the
@@ -18,7 +18,7 @@ use dragline::model::System;
 use dragline::payload::{estimate, Measured};
 use dragline::rig::{reference_rig, Payload, Reel};
 use dragline::settle::Command;
-use dragline::statics::{solve, solve_cold, StaticOptions};
+use dragline::statics::{solve_cold, solve_from, StaticOptions};
 use dragline::tight_line::{assess, margin, margins, MarginOptions};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -81,9 +81,9 @@ fn bench(c: &mut Criterion) {
     g.sample_size(30)
         .measurement_time(Duration::from_secs(5))
         .warm_up_time(Duration::from_secs(1));
-    let d_short = held(26.25, 14.1);
+    let (d_long, d_short) = (held(26.25, 14.6), held(26.25, 14.1));
     g.bench_function("warm_solve", |b| {
-        b.iter(|| solve(&sys, &d_short, black_box(&long), &opts).expect("warm"))
+        b.iter(|| solve_from(&sys, &d_long, black_box(&long), &d_short, &opts).expect("warm"))
     });
     g.bench_function("assess", |b| {
         b.iter(|| assess(&rig, &sys, &d_short, black_box(&short)).expect("assess"))
@@ -105,7 +105,7 @@ fn bench(c: &mut Criterion) {
     // The summary: medians of plain loops in this process, as ratios to the warm solve.
     let n = 41;
     let base = median(n, || {
-        solve(&sys, &d_short, &long, &opts).expect("warm");
+        solve_from(&sys, &d_long, &long, &d_short, &opts).expect("warm");
     });
     let ms = margins(&rig, &sys, hanging, &short, &mo);
     let mt = margin(&rig, &sys, tight, &near, Reel::Drag, &mo);

@@ -282,17 +282,22 @@ if ran("statics"):
     section_cmd("statics")
     names = [("statics/warm_shorten_0.5ft", "warm, 14.6 → 14.1 ft"),
              ("statics/warm_pay_out_0.5ft", "warm, 14.1 → 14.6 ft (paid out)"),
+             ("statics/unmoved_shorten_0.5ft", "warm, 14.6 → 14.1 ft, guess not moved (`solve`)"),
+             ("statics/unmoved_pay_out_0.5ft", "warm, 14.1 → 14.6 ft, guess not moved (`solve`)"),
              ("statics/cold_14.6ft", "cold from slack, 14.6 ft"),
              ("statics/cold_14.1ft", "cold from slack, 14.1 ft"),
              ("statics/polish_settled", "from the settled dynamic state")]
     text = outs("statics")[0]
     iters = {}
-    for key, label in zip(["warm 14.6 -> 14.1 ft", "warm 14.1 -> 14.6 ft", "cold 14.6 ft", "cold 14.1 ft", "polish settled"], names):
+    for key, label in zip(["warm 14.6 -> 14.1 ft", "warm 14.1 -> 14.6 ft", "unmoved 14.6 -> 14.1 ft", "unmoved 14.1 -> 14.6 ft", "cold 14.6 ft", "cold 14.1 ft", "polish settled"], names):
         mm = re.search(re.escape(key) + r"\s+[\d.]+ ms\s+(\d+) iterations", text)
         iters[label[0]] = mm.group(1) if mm else "n/a"
     base = crit.get("statics/polish_settled")
     w("Reference rig, hoist 26.25 ft, one thread. Criterion medians; iterations from the bench's")
     w("summary; the baseline is the polish of an already settled state, measured in the same process.")
+    w("Warm solves start from the previous equilibrium moved along the solution path")
+    w("(`statics::solve_from`, what every command and the node use); the unmoved rows start")
+    w("`statics::solve` from the previous equilibrium as it is.")
     w("")
     w("| static solve | median | iterations | median / polish |")
     w("|---|---|---|---|")
