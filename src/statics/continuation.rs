@@ -11,8 +11,8 @@
 //!
 //! Then `solve` from the moved guess, and from the unmoved one if that fails. A 0.5 ft drag
 //! step of the reference rig leaves a plain warm guess 44 times the rig weight out of balance
-//! (its drag rope stretched by 0.15 m) and the solve takes 20 iterations; moved, Newton alone
-//! converges in 7 to 11.
+//! (its drag rope stretched by 0.15 m) and the solve takes 15 iterations shortening, 30 paying
+//! out, by way of the robust path; moved, Newton alone converges in 11 and 7.
 
 use super::equations::{Config, Equations};
 use super::linear::Structure;
