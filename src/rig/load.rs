@@ -21,13 +21,21 @@ const MAX_PARTICLES: usize = 1000;
 /// The reference 1/16-scale rig, embedded in the binary.
 pub const REFERENCE_RIG_YAML: &str = include_str!("../../config/reference-rig.yaml");
 
-/// The embedded reference rig, parsed.
+/// The embedded reference rig, parsed once per process and cloned after: the command line's
+/// help text asks for it once per subcommand (its presets' names), and a parse took a fifth of
+/// a `dragline settle` process.
 pub fn reference_rig() -> RigSpec {
-    // The embedded file is part of the program and covered by tests; failing here is a build defect.
-    match parse_rig(REFERENCE_RIG_YAML) {
-        Ok(rig) => rig,
-        Err(e) => panic!("embedded reference rig is invalid: {e}"),
-    }
+    static PARSED: std::sync::OnceLock<RigSpec> = std::sync::OnceLock::new();
+    PARSED
+        .get_or_init(|| {
+            // The embedded file is part of the program and covered by tests; failing here is a
+            // build defect.
+            match parse_rig(REFERENCE_RIG_YAML) {
+                Ok(rig) => rig,
+                Err(e) => panic!("embedded reference rig is invalid: {e}"),
+            }
+        })
+        .clone()
 }
 
 /// Read a rig file from disk.
