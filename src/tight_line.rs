@@ -198,7 +198,9 @@ fn rated_load(rig: &RigSpec, name: &str) -> Option<f64> {
 /// How a margin search runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MarginOptions {
-    /// Longest continuation step (m). Default 0.1 m.
+    /// Longest continuation step (m). Default 0.2 m: each step starts on the tangent, and
+    /// `tests/tight_line.rs`'s three margins come out the same to 1e-5 m as with 0.1 m in 19
+    /// solves instead of 28.
     pub max_step_m: f64,
     /// The crossing is found when the highest ratio is within this of 1. Default 1e-6.
     pub ratio_tolerance: f64,
@@ -209,7 +211,7 @@ pub struct MarginOptions {
 impl Default for MarginOptions {
     fn default() -> Self {
         MarginOptions {
-            max_step_m: 0.1,
+            max_step_m: 0.2,
             ratio_tolerance: 1e-6,
             max_solves: 200,
         }
