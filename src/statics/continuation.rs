@@ -1,5 +1,5 @@
-//! The next equilibrium from the last one (docs/model.md §12): a warm solve that knows where
-//! its guess was in equilibrium, and so starts on the tangent of the solution path.
+//! The next equilibrium from the last one (docs/model.md §10): a warm solve that knows where
+//! its guess was in equilibrium, and so starts on the tangent of the solution path (§12).
 //!
 //! A guess that was the equilibrium at the drive `from` is moved before Newton starts:
 //! - by the change of azimuth, exactly: gravity is vertical and every machine point turns with
@@ -17,12 +17,10 @@
 use super::equations::{Config, Equations};
 use super::linear::Structure;
 use super::matrix::{BlockMatrix, Sink};
+use super::sensitivity::LENGTH_STEP_M;
 use super::solver::{check_guess, solve, StaticError, StaticOptions, StaticSolution};
 use crate::model::{Drive, System};
 use nalgebra::{UnitQuaternion, Vector3};
-
-/// Step of the path parameter for ∂r/∂s, as a length (m): see `sensitivity::LENGTH_STEP_M`.
-const LENGTH_STEP_M: f64 = 1e-4;
 
 /// The static equilibrium of `sys` under `to`, from `y`, the equilibrium under `from` (a
 /// previous solve's or settle's state): `y` moved along the solution path to `to`, then
@@ -43,15 +41,20 @@ pub fn solve_from(
 }
 
 /// `y`, an equilibrium under `from`, moved to its first-order prediction under `to`; `None`
-/// if the Jacobian at `y` is singular.
+/// if nothing moves (the same lengths and azimuth: `y` is the guess as it is, and a failed
+/// solve from it need not be tried twice) or the Jacobian at `y` is singular.
 pub fn predict(sys: &System, from: &Drive, y: &[f64], to: &Drive) -> Option<Vec<f64>> {
-    let free = Equations::new(sys, from);
-    let cfg = free.read(y);
     let (dh, dd) = (
         to.hoist_free_m - from.hoist_free_m,
         to.drag_free_m - from.drag_free_m,
     );
+    let turn = to.azimuth_rad - from.azimuth_rad;
     let reeled = dh.hypot(dd);
+    if reeled == 0.0 && turn == 0.0 {
+        return None;
+    }
+    let free = Equations::new(sys, from);
+    let cfg = free.read(y);
     let moved = if reeled > 0.0 {
         let eq = Equations::new(sys, from).holding(&free.resting_splits(&cfg));
         let mut jac = BlockMatrix::zeros(eq.layout);
@@ -77,8 +80,7 @@ pub fn predict(sys: &System, from: &Drive, y: &[f64], to: &Drive) -> Option<Vec<
     } else {
         cfg
     };
-    let turned = turned(moved, to.azimuth_rad - from.azimuth_rad);
-    Some(Equations::new(sys, to).state(&turned))
+    Some(Equations::new(sys, to).state(&turned(moved, turn)))
 }
 
 /// A configuration turned rigidly by `angle_rad` about the world z axis.

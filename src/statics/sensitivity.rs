@@ -20,7 +20,7 @@ use nalgebra::DVector;
 /// Step of the reeled lengths and the payload CG for ∂r/∂p (m), by central differences:
 /// truncation is of order (h/L_e)² ≈ 1e-7 for the reeled ropes' elements (L_e ≥ 0.05 m; the
 /// residual is linear in the CG), and round-off (about 1e-9 N in a residual) is 5e-6 N/m.
-const LENGTH_STEP_M: f64 = 1e-4;
+pub(crate) const LENGTH_STEP_M: f64 = 1e-4;
 /// Step of the payload mass (kg) for ∂r/∂m. The residual is linear in the mass, so a forward
 /// difference is exact to round-off (a backward one would cross an empty bucket's zero).
 const MASS_STEP_KG: f64 = 1e-3;
