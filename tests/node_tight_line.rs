@@ -21,9 +21,8 @@ use std::time::Duration;
 
 use common::node::*;
 use common::peer::PyPeer;
-use dragline::model::System;
-use dragline::rig::{reference_rig, Payload, RigSpec, SegmentEnd};
-use dragline::statics::{solve_cold, StaticOptions};
+use common::tensions::measured_tensions;
+use dragline::rig::{reference_rig, Payload};
 use serde_json::Value;
 
 /// Hoist 26.25 ft, drag 14.6 ft: the rig hangs (load factor about 1.06).
@@ -240,30 +239,6 @@ fn loads_margins_and_a_refusal_past_a_rating() {
     eprintln!("refused: {msg}; ~/settle: {}", reply["message"]);
 }
 
-/// The tensions the machine would measure with `payload` in the bucket at (hoist, drag) m (N),
-/// from the force model at the static equilibrium (as tests/payload_estimate.rs makes them).
-fn measured_tensions(rig: &RigSpec, (hoist, drag): (f64, f64), payload: &Payload) -> [f64; 2] {
-    let mut sys = System::new(rig, None);
-    sys.set_payload(payload, rig);
-    let d = sys.held(hoist, drag, 0.0);
-    let y = solve_cold(&sys, &d, &StaticOptions::default())
-        .expect("settle")
-        .state;
-    let pose = sys.pose(&d, &y, &mut sys.scratch());
-    let read = |p: &Option<dragline::rig::MeasuringPoint>| {
-        let p = p.as_ref().expect("measuring point");
-        let seg = &pose.segments[p.rope];
-        match p.end {
-            SegmentEnd::From => seg.tension_start_n,
-            SegmentEnd::To => seg.tension_end_n,
-        }
-    };
-    [
-        read(&rig.measurements.hoist_tension),
-        read(&rig.measurements.drag_tension),
-    ]
-}
-
 #[test]
 fn warn_only_accepts_past_a_rating_and_the_payload_is_estimated() {
     if !preflight("node_tight_line", true) {
@@ -332,7 +307,7 @@ fn warn_only_accepts_past_a_rating_and_the_payload_is_estimated() {
         mass_kg: 6.0,
         cg_m: rig.payload.cg_m,
     };
-    let t = measured_tensions(&rig, HANGING, &truth);
+    let t = measured_tensions(&rig, (HANGING.0, HANGING.1, 0.0), &truth);
     let mut peer = PyPeer::start(
         "node_tight_line_peer.py",
         domain,

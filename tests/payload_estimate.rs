@@ -16,13 +16,14 @@
 
 use dragline::model::System;
 use dragline::payload::{estimate, EstimateError, Measured};
-use dragline::rig::{reference_rig, Payload, RigSpec, SegmentEnd};
+use dragline::rig::{reference_rig, Payload};
 use dragline::settle::Command;
 use dragline::statics::{solve_cold, StaticOptions};
 use nalgebra::Vector3;
 
 mod common;
 use common::paper::ft;
+use common::tensions::measured_tensions;
 
 const SIGMA_N: f64 = 0.5;
 
@@ -42,27 +43,9 @@ impl Normal {
     }
 }
 
-/// The tensions the machine would measure with `payload` in the bucket at the command (N).
-fn measured_tensions(rig: &RigSpec, cmd: &Command, payload: &Payload) -> [f64; 2] {
-    let mut sys = System::new(rig, None);
-    sys.set_payload(payload, rig);
-    let d = sys.held(cmd.hoist_length_m, cmd.drag_length_m, cmd.boom_azimuth_rad);
-    let y = solve_cold(&sys, &d, &StaticOptions::default())
-        .expect("settle")
-        .state;
-    let pose = sys.pose(&d, &y, &mut sys.scratch());
-    let read = |p: &Option<dragline::rig::MeasuringPoint>| {
-        let p = p.as_ref().expect("measuring point");
-        let seg = &pose.segments[p.rope];
-        match p.end {
-            SegmentEnd::From => seg.tension_start_n,
-            SegmentEnd::To => seg.tension_end_n,
-        }
-    };
-    [
-        read(&rig.measurements.hoist_tension),
-        read(&rig.measurements.drag_tension),
-    ]
+/// A command's lengths and azimuth, as `measured_tensions` takes them.
+fn at(cmd: &Command) -> (f64, f64, f64) {
+    (cmd.hoist_length_m, cmd.drag_length_m, cmd.boom_azimuth_rad)
 }
 
 fn command(hoist_ft: f64, drag_ft: f64) -> Command {
@@ -87,7 +70,7 @@ fn noisy_round_trips_recover_the_payload_within_three_sigma() {
                 mass_kg: mass,
                 cg_m: rig.payload.cg_m + Vector3::new(0.02, 0.0, 0.0),
             };
-            let t = measured_tensions(&rig, &cmd, &truth);
+            let t = measured_tensions(&rig, at(&cmd), &truth);
             let exact = Measured {
                 hoist_tension_n: t[0],
                 drag_tension_n: t[1],
@@ -98,7 +81,7 @@ fn noisy_round_trips_recover_the_payload_within_three_sigma() {
                 mass_kg: mass,
                 cg_m: rig.payload.cg_m,
             };
-            let te = measured_tensions(&rig, &cmd, &at_cg);
+            let te = measured_tensions(&rig, at(&cmd), &at_cg);
             let e = estimate(
                 &rig,
                 &cmd,
@@ -201,7 +184,7 @@ fn a_rig_without_measuring_points_is_refused() {
 fn data_that_cannot_tell_the_payload_are_refused() {
     let rig = reference_rig();
     let cmd = command(26.25, 14.6);
-    let t = measured_tensions(&rig, &cmd, &rig.payload);
+    let t = measured_tensions(&rig, at(&cmd), &rig.payload);
     let m = Measured {
         hoist_tension_n: t[0],
         drag_tension_n: t[1],

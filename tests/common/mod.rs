@@ -10,6 +10,7 @@
 //! - [`peer`]: a Python script (Eclipse Cyclone DDS) as a peer, its stdout lines JSON.
 //! - [`paper`]: the paper's manoeuvre (lengths in feet, as the paper gives them).
 //! - [`cli`]: running the `dragline` binary and collecting its output.
+//! - [`tensions`]: the rope tensions a machine would measure for a known payload.
 // Each test binary uses only part of this.
 #![allow(dead_code)]
 
@@ -20,6 +21,7 @@ pub mod node;
 pub mod paper;
 pub mod peer;
 pub mod prereq;
+pub mod tensions;
 
 #[cfg(feature = "node")]
 /// The `.mcap` files of the one run the recorder wrote under `dir` (its bag directory
