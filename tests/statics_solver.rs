@@ -168,25 +168,34 @@ fn the_next_equilibrium_from_the_last_takes_newton_alone() {
     let sys = System::new(&reference_rig(), None);
     let opts = StaticOptions::default();
     let (h, l) = (26.25 * FT, 14.6 * FT);
+    // (what, from, to, most Newton iterations): a turn is exact, nothing is left to do.
     let cases = [
         (
             "drag 14.6 -> 14.1 ft",
             drive(h, l, 0.0),
             drive(h, 14.1 * FT, 0.0),
+            11,
         ),
         (
             "drag 14.1 -> 14.6 ft",
             drive(h, 14.1 * FT, 0.0),
             drive(h, l, 0.0),
+            11,
         ),
         (
             "hoist +0.5 ft, drag -0.3 ft",
             drive(h, l, 0.0),
             drive(h + 0.5 * FT, l - 0.3 * FT, 0.0),
+            11,
         ),
-        ("azimuth 0 -> 0.3 rad", drive(h, l, 0.0), drive(h, l, 0.3)),
+        (
+            "azimuth 0 -> 0.3 rad",
+            drive(h, l, 0.0),
+            drive(h, l, 0.3),
+            0,
+        ),
     ];
-    for (what, from, to) in cases {
+    for (what, from, to, most) in cases {
         let last = solve_cold(&sys, &from, &opts).expect("cold at the start");
         let next = solve_from(&sys, &from, &last.state, &to, &opts).expect("solve_from");
         let plain = solve(&sys, &to, &last.state, &opts).expect("plain warm solve");
@@ -202,31 +211,17 @@ fn the_next_equilibrium_from_the_last_takes_newton_alone() {
             "{what}: {dp:e} m, {da:e}° from cold"
         );
         assert!(
-            !next.phases.robust && next.iterations <= 11,
-            "{what}: {} iterations, {:?}",
+            !next.phases.robust && next.iterations <= most,
+            "{what}: {} iterations (at most {most}), {:?}, {:?}",
             next.iterations,
-            next.phases
+            next.phases,
+            next.history
         );
         assert!(
             next.iterations < plain.iterations,
             "{what}: no faster than unmoved"
         );
     }
-    let turned = solve_from(
-        &sys,
-        &drive(h, l, 0.0),
-        &solve_cold(&sys, &drive(h, l, 0.0), &opts)
-            .expect("cold")
-            .state,
-        &drive(h, l, 0.3),
-        &opts,
-    )
-    .expect("turned");
-    assert_eq!(
-        turned.iterations, 0,
-        "a turn is exact: {:?}",
-        turned.history
-    );
 }
 
 #[test]
