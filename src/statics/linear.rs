@@ -12,7 +12,7 @@ use super::matrix::BlockMatrix;
 use super::matrix::Layout;
 use crate::model::rope::{End, LengthSource};
 use crate::model::System;
-use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Matrix3, SMatrix, Vector3, LU};
+use nalgebra::{Cholesky, DVector, Dyn, Matrix3, SMatrix, Vector3, LU};
 
 /// Most border unknowns one strand couples with: two end bodies (6 each) and a sheave split.
 pub const MAX_CHAIN_BORDER: usize = 13;
@@ -44,16 +44,14 @@ enum Border {
 #[derive(Debug, Clone)]
 pub struct Factors<'s> {
     s: &'s Structure,
+    /// The matrix factorised (its lower blocks and border rows are read again by `solve`).
+    a: &'s BlockMatrix,
     /// Per bead: the inverse of its eliminated diagonal block.
     dinv: Vec<Matrix3<f64>>,
-    /// Per bead: its block below the diagonal (row bead, column bead − 1).
-    lower: Vec<Matrix3<f64>>,
     /// Per bead: D'⁻¹·U, U its block above the diagonal (row bead, column bead + 1).
     g: Vec<Matrix3<f64>>,
     /// Per bead: its rows of B⁻¹·C over its strand's border columns.
     x: Vec<BorderBlock>,
-    /// Border rows × bead columns of the matrix.
-    border_bead: DMatrix<f64>,
     border: Border,
 }
 
@@ -130,17 +128,17 @@ impl Structure {
     }
 
     /// Factorise `a`; `None` if a chain block or the border's Schur complement is singular.
-    pub fn factor(&self, a: &BlockMatrix) -> Option<Factors<'_>> {
+    pub fn factor<'s>(&'s self, a: &'s BlockMatrix) -> Option<Factors<'s>> {
         self.factor_checked(a, false)
     }
 
     /// Factorise a symmetric `a`; `None` unless it is positive definite (every eliminated
     /// block and the Schur complement pass a Cholesky test).
-    pub fn factor_positive_definite(&self, a: &BlockMatrix) -> Option<Factors<'_>> {
+    pub fn factor_positive_definite<'s>(&'s self, a: &'s BlockMatrix) -> Option<Factors<'s>> {
         self.factor_checked(a, true)
     }
 
-    fn factor_checked(&self, a: &BlockMatrix, positive: bool) -> Option<Factors<'_>> {
+    fn factor_checked<'s>(&'s self, a: &'s BlockMatrix, positive: bool) -> Option<Factors<'s>> {
         let nbead = self.layout.beads;
         let mut dinv = vec![Matrix3::zeros(); nbead];
         let mut g = vec![Matrix3::zeros(); nbead];
@@ -208,11 +206,10 @@ impl Structure {
         };
         Some(Factors {
             s: self,
+            a,
             dinv,
-            lower: a.lower.clone(),
             g,
             x,
-            border_bead: a.border_bead.clone(),
             border,
         })
     }
@@ -231,7 +228,7 @@ impl Factors<'_> {
                 let i = first + k;
                 let mut c: Vector3<f64> = b.fixed_rows::<3>(3 * i).into_owned();
                 if k > 0 {
-                    c -= self.lower[i] * z.fixed_rows::<3>(3 * (i - 1));
+                    c -= self.a.lower[i] * z.fixed_rows::<3>(3 * (i - 1));
                 }
                 z.fixed_rows_mut::<3>(3 * i).copy_from(&(self.dinv[i] * c));
             }
@@ -248,7 +245,7 @@ impl Factors<'_> {
             for i in first..first + n {
                 for &row in &st.bead_border[i] {
                     for t in 0..3 {
-                        rhs[row] -= self.border_bead[(row, 3 * i + t)] * z[3 * i + t];
+                        rhs[row] -= self.a.border_bead[(row, 3 * i + t)] * z[3 * i + t];
                     }
                 }
             }
