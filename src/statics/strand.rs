@@ -51,7 +51,11 @@ impl StrandLaw {
     /// compliance ∂p_n/∂t₀ (m/N). `None` if an element carries no tension.
     fn end(&self, a: &Vec3, t0: &Vec3, with_compliance: bool) -> Option<(Vec3, Matrix3<f64>)> {
         let mut p = *a;
-        let mut c = Matrix3::zeros();
+        // The compliance Σ_j (Le/|t_j|)(I − t̂_j t̂_jᵀ) + n·I/K_s, accumulated as its scalar
+        // part Σ Le/|t_j| and the outer products Σ (Le/|t_j|³) t_j t_jᵀ: this runs for every
+        // strand in every step of the solver.
+        let mut along = Matrix3::zeros();
+        let mut lateral = 0.0;
         let soft = 1.0 / self.stiffness_n_m;
         for j in 0..self.elements {
             let t = self.tension(t0, j);
@@ -59,13 +63,15 @@ impl StrandLaw {
             if !(tn > 0.0 && tn.is_finite()) {
                 return None;
             }
-            let th = t / tn;
-            p += th * (self.element_length_m + tn * soft);
+            let inv = 1.0 / tn;
+            p += t * (self.element_length_m * inv + soft);
             if with_compliance {
-                let lateral = Matrix3::identity() - th * th.transpose();
-                c += lateral * (self.element_length_m / tn) + Matrix3::identity() * soft;
+                let w = self.element_length_m * inv;
+                lateral += w;
+                along += (t * t.transpose()) * (w * inv * inv);
             }
         }
+        let c = Matrix3::identity() * (lateral + self.elements as f64 * soft) - along;
         Some((p, c))
     }
 
