@@ -8,6 +8,9 @@
 //! Criterion reports the medians; the summary printed at the end repeats them with the ratio
 //! and the points' status counts.
 
+mod common;
+
+use common::median;
 use criterion::{criterion_group, criterion_main, Criterion};
 use dragline::chart::{run, Chart, ChartSpec, Status};
 use dragline::rig::{reference_rig, ArtificialPreset, RigSpec};
@@ -38,12 +41,6 @@ fn time(f: impl FnOnce()) -> f64 {
     let s = Instant::now();
     f();
     s.elapsed().as_secs_f64()
-}
-
-/// Median of `t`.
-fn median(mut t: Vec<f64>) -> f64 {
-    t.sort_by(|a, b| a.total_cmp(b));
-    t[t.len() / 2]
 }
 
 fn bench(c: &mut Criterion) {

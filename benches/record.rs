@@ -5,6 +5,9 @@
 //! A plain harness: each case runs `RUNS` times and the median is printed.
 //! `cargo bench --bench record` (add `-- quick` for fewer runs).
 
+mod common;
+
+use common::median;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -47,11 +50,6 @@ fn noise(seed: u64, len: usize) -> Vec<u8> {
             (x >> 24) as u8
         })
         .collect()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 struct Case {

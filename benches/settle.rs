@@ -7,6 +7,9 @@
 //! The summary lines printed at the end give the warm/cold ratio and each settle in units of
 //! RK4 steps, and the medians of the static method both ways, paired in the same process.
 
+mod common;
+
+use common::median_time_with;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use dragline::model::{stable_time_step, step_bound, Drive, StepScratch};
 use dragline::rig::reference_rig;
@@ -14,7 +17,7 @@ use dragline::settle::rk4::Rk4;
 use dragline::settle::{Command, RestCheck, Simulator};
 use dragline::statics::StaticOptions;
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const FT: f64 = 0.3048;
 
@@ -33,20 +36,6 @@ fn settled() -> Simulator {
     let r = sim.settle();
     assert!(r.converged, "the reference rig did not settle: {r:?}");
     sim
-}
-
-/// Median wall time (s) of `f` over `n` runs, each on a fresh `setup()` (not timed).
-fn median<T>(n: usize, mut setup: impl FnMut() -> T, mut f: impl FnMut(T)) -> f64 {
-    let mut t: Vec<f64> = (0..n)
-        .map(|_| {
-            let x = setup();
-            let s = Instant::now();
-            f(x);
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(|a, b| a.total_cmp(b));
-    t[n / 2]
 }
 
 /// The static method at the paper's 26.25 ft / 14.6 ft command, cold (a fresh simulator, as
@@ -95,15 +84,15 @@ fn bench_static(c: &mut Criterion, base: &Simulator) {
         }
     };
     let n = 31;
-    let cold_hold = median(n, fresh, run(RestCheck::Hold));
-    let cold_cert = median(n, fresh, run(RestCheck::Certificate));
+    let cold_hold = median_time_with(n, fresh, run(RestCheck::Hold));
+    let cold_cert = median_time_with(n, fresh, run(RestCheck::Certificate));
     let warm = || {
         let mut sim = base.clone();
         sim.command(&cmd(14.1)).expect("valid command");
         sim
     };
-    let warm_hold = median(n, warm, run(RestCheck::Hold));
-    let warm_cert = median(n, warm, run(RestCheck::Certificate));
+    let warm_hold = median_time_with(n, warm, run(RestCheck::Hold));
+    let warm_cert = median_time_with(n, warm, run(RestCheck::Certificate));
     println!(
         "static method, median of {n} (this process): cold 26.25 ft / 14.6 ft: hold {:.3} ms, \
          certificate {:.3} ms (ratio {:.4}); warm 0.5 ft drag step: hold {:.3} ms, certificate \

@@ -15,6 +15,9 @@
 //! the iteration counts, and times the other relaxation variants (viscous damping, strands
 //! placed never or after every step; Newton after 1, 1e-1, 1e-2 and 1e-3 of the weight).
 
+mod common;
+
+use common::median_time;
 use criterion::{criterion_group, criterion_main, Criterion};
 use dragline::model::initial::slack_state;
 use dragline::model::{Drive, System};
@@ -25,7 +28,7 @@ use dragline::statics::{
     Relaxation, StaticOptions, StaticSolution,
 };
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const FT: f64 = 0.3048;
 const HOIST_FT: f64 = 26.25;
@@ -33,19 +36,6 @@ const HOIST_FT: f64 = 26.25;
 /// The rig held at the hoist length and drag `drag_ft`, azimuth 0.
 fn drive(sys: &System, drag_ft: f64) -> Drive {
     sys.held(HOIST_FT * FT, drag_ft * FT, 0.0)
-}
-
-/// Median wall time (s) of `f` over `n` runs.
-fn median(n: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..n)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(|a, b| a.total_cmp(b));
-    t[n / 2]
 }
 
 fn bench(c: &mut Criterion) {
@@ -122,7 +112,7 @@ fn bench(c: &mut Criterion) {
     println!("\nsummary (median of 31 runs, this process):");
     let line = |name: &str, f: &dyn Fn() -> StaticSolution| {
         let sol = f();
-        let t = median(31, || {
+        let t = median_time(31, || {
             black_box(f());
         });
         println!(
@@ -162,7 +152,7 @@ fn bench(c: &mut Criterion) {
     // Each line ends with the ratio to the static solve of the same problem, above.
     let relaxed = |name: &str, runs: usize, base: f64, f: &dyn Fn() -> Relaxation| {
         let r = f();
-        let t = median(runs, || {
+        let t = median_time(runs, || {
             black_box(f());
         });
         println!(
@@ -199,7 +189,7 @@ fn bench(c: &mut Criterion) {
             let d = drive(&sys, *ft);
             let f = || relax_then_solve(&sys, &d, from, &o, &opts).expect("dr+n");
             let (r, sol) = f();
-            let t = median(11, || {
+            let t = median_time(11, || {
                 black_box(f());
             });
             println!(

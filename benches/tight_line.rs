@@ -13,6 +13,9 @@
 //! Criterion reports medians (single thread); the summary at the end gives each as a ratio to
 //! the baseline.
 
+mod common;
+
+use common::median_time;
 use criterion::{criterion_group, criterion_main, Criterion};
 use dragline::model::System;
 use dragline::payload::{estimate, Measured};
@@ -21,22 +24,9 @@ use dragline::settle::Command;
 use dragline::statics::{solve_cold, solve_from, StaticOptions};
 use dragline::tight_line::{assess, margin, margins, MarginOptions};
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const FT: f64 = 0.3048;
-
-/// Median wall time (s) of `f` over `n` runs.
-fn median(n: usize, mut f: impl FnMut()) -> f64 {
-    let mut t: Vec<f64> = (0..n)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64()
-        })
-        .collect();
-    t.sort_by(|a, b| a.total_cmp(b));
-    t[n / 2]
-}
 
 fn bench(c: &mut Criterion) {
     let rig = reference_rig();
@@ -104,7 +94,7 @@ fn bench(c: &mut Criterion) {
 
     // The summary: medians of plain loops in this process, as ratios to the warm solve.
     let n = 41;
-    let base = median(n, || {
+    let base = median_time(n, || {
         solve_from(&sys, &d_long, &long, &d_short, &opts).expect("warm");
     });
     let ms = margins(&rig, &sys, hanging, &short, &mo);
@@ -112,14 +102,14 @@ fn bench(c: &mut Criterion) {
     let rows: [(&str, f64, String); 5] = [
         (
             "assess",
-            median(n, || {
+            median_time(n, || {
                 assess(&rig, &sys, &d_short, &short).expect("assess");
             }),
             String::new(),
         ),
         (
             "margins_hanging",
-            median(n, || {
+            median_time(n, || {
                 margins(&rig, &sys, hanging, &short, &mo);
             }),
             format!(
@@ -134,21 +124,21 @@ fn bench(c: &mut Criterion) {
         ),
         (
             "margin_cycle_iii",
-            median(n, || {
+            median_time(n, || {
                 margin(&rig, &sys, tight, &near, Reel::Drag, &mo);
             }),
             format!("{:?} {:.4} m in {} solves", mt.end, mt.margin_m, mt.solves),
         ),
         (
             "payload_6kg_cold",
-            median(n, || {
+            median_time(n, || {
                 estimate(&rig, &cmd, &m, None).expect("estimate");
             }),
             String::new(),
         ),
         (
             "payload_6kg_warm",
-            median(n, || {
+            median_time(n, || {
                 estimate(&rig, &cmd, &m, Some(&long)).expect("estimate");
             }),
             String::new(),
