@@ -47,9 +47,9 @@ impl StrandLaw {
         t0 - self.bead_weight_n * j as f64
     }
 
-    /// The end of the strand hung from `a` with first tension `t0`, and (if asked) the
-    /// compliance ∂p_n/∂t₀ (m/N). `None` if an element carries no tension.
-    fn end(&self, a: &Vec3, t0: &Vec3, with_compliance: bool) -> Option<(Vec3, Matrix3<f64>)> {
+    /// The end of the strand hung from `a` with first tension `t0`, and the compliance
+    /// ∂p_n/∂t₀ (m/N). `None` if an element carries no tension.
+    fn end(&self, a: &Vec3, t0: &Vec3) -> Option<(Vec3, Matrix3<f64>)> {
         let mut p = *a;
         // The compliance Σ_j (Le/|t_j|)(I − t̂_j t̂_jᵀ) + n·I/K_s, accumulated as its scalar
         // part Σ Le/|t_j| and the outer products Σ (Le/|t_j|³) t_j t_jᵀ: this runs for every
@@ -64,12 +64,10 @@ impl StrandLaw {
                 return None;
             }
             let inv = 1.0 / tn;
-            p += t * (self.element_length_m * inv + soft);
-            if with_compliance {
-                let w = self.element_length_m * inv;
-                lateral += w;
-                along += (t * t.transpose()) * (w * inv * inv);
-            }
+            let w = self.element_length_m * inv;
+            p += t * (w + soft);
+            lateral += w;
+            along += (t * t.transpose()) * (w * inv * inv);
         }
         let c = Matrix3::identity() * (lateral + self.elements as f64 * soft) - along;
         Some((p, c))
@@ -81,7 +79,7 @@ impl StrandLaw {
         let scale = (b - a).norm().max(self.element_length_m);
         let enough = 1e-14 * scale;
         let mut t0 = *guess;
-        let (mut p, mut c) = self.end(a, &t0, true)?;
+        let (mut p, mut c) = self.end(a, &t0)?;
         let mut miss = (p - b).norm();
         for _ in 0..MAX_ITERATIONS {
             if miss <= enough {
@@ -91,7 +89,7 @@ impl StrandLaw {
             let mut alpha = 1.0;
             loop {
                 let trial = t0 + step * alpha;
-                if let Some((pt, ct)) = self.end(a, &trial, true) {
+                if let Some((pt, ct)) = self.end(a, &trial) {
                     let mt = (pt - b).norm();
                     if mt < miss {
                         (t0, p, c, miss) = (trial, pt, ct, mt);
