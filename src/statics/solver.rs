@@ -17,9 +17,10 @@
 //!      the Hessian −½(J + Jᵀ) plus μ·D (D the lumped mass matrix), μ raised until the step is
 //!      positive-definite and within the caps, the strands placed after each step, steps
 //!      accepted when they lower the energy, μ set from the gain ratio. An energy descent
-//!      cannot run away: slack ropes fall taut and the bodies swing down to a stable pose. It
-//!      runs first with every element softened (c = `SOFT_STIFFNESS_FACTORS`, so that turning
-//!      bodies do not meet 10⁷ N/m chains), then with the model's stiffness (from where Newton gave up, the model's only: the
+//!      cannot run away: slack ropes fall taut and the bodies swing down to a stable pose.
+//!      From a cold start it runs first with every element softened (c =
+//!      `SOFT_STIFFNESS_FACTORS`, so that turning bodies do not meet 10⁷ N/m chains), then
+//!      with the model's stiffness; from where Newton gave up, with the model's only (the
 //!      softened minima lie far from a near guess). The sheave splits are unknowns of the
 //!      energy too.
 //!   2. The model's sheave equation (equal tension on both sides *at* the sheave) is not the
@@ -573,7 +574,12 @@ pub fn solve(
 }
 
 /// The cold path: solve from `slack_state` (every body hung level facing the machine, every
-/// rope slightly slack), with no settled state to start from, by the robust path.
+/// rope slightly slack), with no settled state to start from, by the robust path with its
+/// softened minimisations first. At the model's stiffness alone, the bucket's swing of about
+/// 50° from level crept along the stiff chains' valley (81 energy iterations at 14.6 ft
+/// drag); softened, the same start takes 36, and 100 cold starts over hoist 24 to 30 ft and
+/// drag 10 to 16 ft took half the time (mean 2.6 ms against 5.2 ms, worst 3.8 ms against
+/// 14.7 ms).
 pub fn solve_cold(
     sys: &System,
     drive: &Drive,
@@ -581,6 +587,6 @@ pub fn solve_cold(
 ) -> Result<StaticSolution, StaticError> {
     let eq = Equations::new(sys, drive);
     let mut p = Progress::new(&eq, eq.read(&slack_state(sys, drive)), opts);
-    let converged = robust(sys, drive, &mut p, opts, &[]);
+    let converged = robust(sys, drive, &mut p, opts, &SOFT_STIFFNESS_FACTORS);
     finish(sys, drive, p, opts, converged)
 }
