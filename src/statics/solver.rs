@@ -258,6 +258,9 @@ fn newton(
     let w = eq.row_scale();
     let st = Structure::new(eq.sys, eq.layout);
     let mut jac = BlockMatrix::zeros(eq.layout);
+    // The full step's trial is evaluated with its Jacobian, here: it is nearly always taken,
+    // and then its residual need not be evaluated twice.
+    let mut trial_jac = BlockMatrix::zeros(eq.layout);
     eq.place_strands(&mut p.cfg);
     let (mut r, mut res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
     let mut m = merit(&r, &w);
@@ -289,24 +292,30 @@ fn newton(
         let accepted = loop {
             let mut trial = eq.retract(&p.cfg, (&dz * alpha).as_slice());
             eq.place_strands(&mut trial);
-            let (rt, _) = eq.evaluate(&trial, None);
+            let sink = (alpha == 1.0).then_some(&mut trial_jac as &mut dyn Sink);
+            let (rt, rest) = eq.evaluate(&trial, sink);
             let mt = merit(&rt, &w);
             if mt.is_finite() && mt <= (1.0 - ARMIJO * alpha) * reference {
-                break Some((trial, mt));
+                break Some((trial, rt, rest, mt));
             }
             alpha *= 0.5;
             if alpha < MIN_LINE_SEARCH {
                 break None;
             }
         };
-        let Some((trial, mt)) = accepted else {
+        let Some((trial, rt, rest, mt)) = accepted else {
             return false;
         };
         if mt > 0.5 * m {
             poor += 1;
         }
         p.cfg = trial;
-        (r, res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
+        if alpha == 1.0 {
+            std::mem::swap(&mut jac, &mut trial_jac);
+            (r, res) = (rt, rest);
+        } else {
+            (r, res) = eq.evaluate(&p.cfg, Some(&mut jac as &mut dyn Sink));
+        }
         m = merit(&r, &w);
         recent.push(m);
         p.history.push(res.relative(eq.sys));
