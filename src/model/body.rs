@@ -84,10 +84,15 @@ impl BodyKin {
 
     /// World position and velocity of the point `rel` (relative to the own CG, body frame).
     pub fn point(&self, rel: &Vec3) -> (Vec3, Vec3) {
-        (
-            self.x + self.rot * rel,
-            self.v + self.rot * self.omega.cross(rel),
-        )
+        let (p, v, _) = self.point_and_arm(rel);
+        (p, v)
+    }
+
+    /// `point`, and the point's arm R·rel from the own CG (world, m), which a force applied
+    /// there turns the body by.
+    pub fn point_and_arm(&self, rel: &Vec3) -> (Vec3, Vec3, Vec3) {
+        let arm = self.rot * rel;
+        (self.x + arm, self.v + self.rot * self.omega.cross(rel), arm)
     }
 }
 

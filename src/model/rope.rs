@@ -82,15 +82,17 @@ pub fn stiffness(m: &Material, le_m: f64) -> (f64, f64) {
 
 /// Rate of change of an element's tension state F (N/s), standard linear solid (docs/model.md §3):
 /// taut: Ḟ = (K_v/C)(K_s·e − F) + (K_s + K_v)·ė; slack: Ḟ = −(K_v/C)·F, with K_v/C = 1/τ.
+/// `inv_tau` is the material's 1/τ (1/s), which the caller computes once per strand: this runs
+/// for every element in every derivative.
+#[inline]
 pub fn tension_rate(
-    m: &Material,
+    inv_tau: f64,
     ks: f64,
     kv: f64,
     ext_m: f64,
     ext_rate_m_s: f64,
     f_n: f64,
 ) -> f64 {
-    let inv_tau = 1.0 / m.relaxation_time_s;
     if ext_m > 0.0 {
         inv_tau * (ks * ext_m - f_n) + (ks + kv) * ext_rate_m_s
     } else {

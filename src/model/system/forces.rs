@@ -1,29 +1,63 @@
 //! The forces of a state and its derivative (docs/model.md §3-§6): the real loads (rope elements,
 //! gravity) into a [`Scratch`], the state derivative with the artificial loads added, and the
 //! constraints applied after each step (unit quaternions, sheave stops).
-use super::{Drive, Scratch, System};
+use super::{rot_z, Drive, Scratch, System};
 use crate::model::artificial;
 use crate::model::body::{self, BodyKin, MassProps, BODY_STATES};
 use crate::model::rope::{self, End, LengthSource};
 use crate::model::Vec3;
+use nalgebra::Matrix3;
 
-impl System {
-    /// Position and velocity of a strand end (world).
-    fn end_point(&self, e: &End, drive: &Drive, sc: &Scratch) -> (Vec3, Vec3) {
-        match e {
-            End::Machine(i) => self.machine_point(*i, drive),
-            End::Body { body, rel_m } => sc.kin[*body].point(rel_m),
+/// Where a strand end's force goes: a machine point, or a body at an arm (world, from its own
+/// CG, m).
+#[derive(Clone, Copy)]
+enum At {
+    Machine(usize),
+    Body(usize, Vec3),
+}
+
+/// A strand end as the element loop sees it (world).
+#[derive(Clone, Copy)]
+struct EndPoint {
+    p: Vec3,
+    v: Vec3,
+    at: At,
+}
+
+impl EndPoint {
+    /// Apply a force at this end: to a body (force and moment) or a machine point.
+    #[inline]
+    fn push(&self, f: &Vec3, sc: &mut Scratch) {
+        match self.at {
+            At::Machine(i) => sc.machine_force[i] += f,
+            At::Body(b, arm) => {
+                sc.body_force[b] += f;
+                sc.body_moment_w[b] += arm.cross(f);
+            }
         }
     }
+}
 
-    /// Apply a force at a strand end: to a body (force and moment) or a machine point.
-    fn push_end(&self, e: &End, f: &Vec3, sc: &mut Scratch) {
+impl System {
+    /// Position, velocity and arm of a strand end (world).
+    #[inline]
+    fn end_point(&self, e: &End, drive: &Drive, turn: &Matrix3<f64>, sc: &Scratch) -> EndPoint {
         match e {
-            End::Machine(i) => sc.machine_force[*i] += f,
+            End::Machine(i) => {
+                let (p, v) = self.machine_point_turned(*i, turn, drive.azimuth_rate_rad_s);
+                EndPoint {
+                    p,
+                    v,
+                    at: At::Machine(*i),
+                }
+            }
             End::Body { body, rel_m } => {
-                let arm = sc.kin[*body].rot * rel_m;
-                sc.body_force[*body] += f;
-                sc.body_moment_w[*body] += arm.cross(f);
+                let (p, v, arm) = sc.kin[*body].point_and_arm(rel_m);
+                EndPoint {
+                    p,
+                    v,
+                    at: At::Body(*body, arm),
+                }
             }
         }
     }
@@ -53,6 +87,7 @@ impl System {
             *f = 0.0;
         }
         let g = self.gravity;
+        let turn = rot_z(drive.azimuth_rad);
         for (si, s) in self.strands.iter().enumerate() {
             let first = sc.element_start[si];
             let (l0, l0_rate) = self.strand_length(s, drive, y);
@@ -60,14 +95,15 @@ impl System {
             let le = s.element_length(l0);
             let le_rate = l0_rate / s.elements() as f64;
             let (ks, kv) = rope::stiffness(&s.material, le);
+            let inv_tau = 1.0 / s.material.relaxation_time_s;
             let m = s.bead_mass(l0);
             for e in [&s.start, &s.end] {
                 if let End::Body { body, rel_m } = e {
                     sc.props[*body].add_point(0.5 * m, rel_m);
                 }
             }
-            let (pa, va) = self.end_point(&s.start, drive, sc);
-            let (pb, vb) = self.end_point(&s.end, drive, sc);
+            let start = self.end_point(&s.start, drive, &turn, sc);
+            let end = self.end_point(&s.end, drive, &turn, sc);
             let bead = |i: usize| {
                 let o = s.bead_offset + 6 * i;
                 (
@@ -79,17 +115,18 @@ impl System {
                 sc.bead_force[s.bead_index + i] = m * g;
                 sc.bead_mass[s.bead_index + i] = m;
             }
-            let (mut p, mut v) = (pa, va);
+            let (mut p, mut v) = (start.p, start.v);
             for j in 0..=n {
-                let (q, vq) = if j < n { bead(j) } else { (pb, vb) };
+                let (q, vq) = if j < n { bead(j) } else { (end.p, end.v) };
                 let d = q - p;
                 let len = d.norm().max(1e-12);
+                let inv_len = 1.0 / len;
                 let ext = len - le;
-                let ext_rate = d.dot(&(vq - v)) / len - le_rate;
+                let ext_rate = d.dot(&(vq - v)) * inv_len - le_rate;
                 let f_state = y[s.tension_offset + j];
                 if let Some(dy) = dy.as_deref_mut() {
                     dy[s.tension_offset + j] =
-                        rope::tension_rate(&s.material, ks, kv, ext, ext_rate, f_state);
+                        rope::tension_rate(inv_tau, ks, kv, ext, ext_rate, f_state);
                 }
                 // A slack element carries no force; its state F still decays (docs/model.md §3).
                 // Applying the decaying F while slack, as a literal reading allows, pumps energy
@@ -97,15 +134,15 @@ impl System {
                 let t = if ext > 0.0 { f_state.max(0.0) } else { 0.0 };
                 sc.tension_n[first + j] = t;
                 sc.extension_m[first + j] = ext;
-                let fv = d * (t / len);
+                let fv = d * (t * inv_len);
                 // Element j pulls its start node toward its end node and vice versa.
                 if j == 0 {
-                    self.push_end(&s.start, &fv, sc);
+                    start.push(&fv, sc);
                 } else {
                     sc.bead_force[s.bead_index + j - 1] += fv;
                 }
                 if j == n {
-                    self.push_end(&s.end, &(-fv), sc);
+                    end.push(&(-fv), sc);
                 } else {
                     sc.bead_force[s.bead_index + j] -= fv;
                 }

@@ -175,8 +175,19 @@ impl System {
 
     /// Position and velocity of a machine point at the drive's azimuth (world).
     pub fn machine_point(&self, i: usize, drive: &Drive) -> (Vec3, Vec3) {
-        let p = rot_z(drive.azimuth_rad) * self.machine_points[i];
-        let v = Vec3::new(-p.y, p.x, 0.0) * drive.azimuth_rate_rad_s;
+        self.machine_point_turned(i, &rot_z(drive.azimuth_rad), drive.azimuth_rate_rad_s)
+    }
+
+    /// `machine_point` with the azimuth's rotation `turn` (`rot_z`) and rate (rad/s) at hand:
+    /// the derivative computes the rotation once, not once per strand end.
+    pub(crate) fn machine_point_turned(
+        &self,
+        i: usize,
+        turn: &Matrix3<f64>,
+        rate_rad_s: f64,
+    ) -> (Vec3, Vec3) {
+        let p = turn * self.machine_points[i];
+        let v = Vec3::new(-p.y, p.x, 0.0) * rate_rad_s;
         (p, v)
     }
 
