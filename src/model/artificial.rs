@@ -14,6 +14,7 @@
 //! rate exceeds ω²τ + 1/τ to hold it there. In the rig the modes are coupled and the rates were
 //! tuned on the paper's moves (`examples/rest_times.rs`).
 
+use super::body::solve_positive_definite;
 use super::Vec3;
 use crate::rig::LoadLaw;
 use nalgebra::Matrix3;
@@ -86,19 +87,23 @@ pub fn moment(
     if f_t == 0.0 {
         return Vec3::zeros();
     }
-    let rate = omega.norm();
-    if rate == 0.0 {
+    let rate2 = omega.norm_squared();
+    if rate2 == 0.0 {
         return Vec3::zeros();
     }
-    let quad = (law.factor * rate * rate).clamp(law.min, law.max);
+    // As in `force`: the quadratic term only if it can be non-zero (it needs |Ω| itself).
+    let quad_per_rate = if law.factor == 0.0 && law.min == 0.0 {
+        0.0
+    } else {
+        let rate = rate2.sqrt();
+        (law.factor * rate2).clamp(law.min, law.max) / rate
+    };
     let alpha2 = if law.crossing_rate_per_s == 0.0 {
         0.0
     } else {
-        inertia
-            .try_inverse()
-            .map_or(0.0, |inv| (inv * real_nm).norm_squared())
+        solve_positive_definite(inertia, real_nm).map_or(0.0, |alpha| alpha.norm_squared())
     };
-    -f_t * (quad / rate * omega + linear_rate(law, rate * rate, alpha2) * (inertia * omega))
+    -f_t * (quad_per_rate * omega + linear_rate(law, rate2, alpha2) * (inertia * omega))
 }
 
 #[cfg(test)]

@@ -107,6 +107,28 @@ pub fn write_state(s: &mut [f64], x: &Vec3, v: &Vec3, q: &UnitQuaternion<f64>, o
     s[10..13].copy_from_slice(omega.as_slice());
 }
 
+/// Solve A·x = b for a symmetric 3×3 A, or `None` unless A is positive definite (its leading
+/// minors positive, Sylvester's test). By the adjugate: one division and no square root,
+/// where a Cholesky factorisation spends three of each in a chain (this runs for every body in
+/// every derivative).
+pub(crate) fn solve_positive_definite(a: &Matrix3<f64>, b: &Vec3) -> Option<Vec3> {
+    let (a00, a01, a02) = (a[(0, 0)], a[(0, 1)], a[(0, 2)]);
+    let (a11, a12, a22) = (a[(1, 1)], a[(1, 2)], a[(2, 2)]);
+    let c00 = a11 * a22 - a12 * a12;
+    let c01 = a02 * a12 - a01 * a22;
+    let c02 = a01 * a12 - a02 * a11;
+    let c11 = a00 * a22 - a02 * a02;
+    let c12 = a01 * a02 - a00 * a12;
+    let c22 = a00 * a11 - a01 * a01;
+    let det = a00 * c00 + a01 * c01 + a02 * c02;
+    // `!(x > 0)` so that a NaN fails the test too.
+    if !(a00 > 0.0 && c22 > 0.0 && det > 0.0) {
+        return None;
+    }
+    let adj = Matrix3::new(c00, c01, c02, c01, c11, c12, c02, c12, c22);
+    Some(adj * b / det)
+}
+
 /// State derivative of a body (docs/model.md eqs. 6-9 written about the own CG with attached point
 /// masses): given the total force (world) and the moment about the own CG (body frame),
 /// including gravity and artificial loads, fill the 13 derivative numbers.
@@ -139,10 +161,10 @@ pub fn derivative(
     // body at rest.
     let skew = rbar.cross_matrix() * m;
     let about_cg = i + skew * rbar.cross_matrix();
-    let solved = (m > 0.0).then(|| about_cg.cholesky()).flatten().map(|c| {
-        let alpha = c.solve(&(m_b - skew * f_b / m));
-        ((f_b + skew * alpha) / m, alpha)
-    });
+    let solved = (m > 0.0)
+        .then(|| solve_positive_definite(&about_cg, &(m_b - skew * f_b / m)))
+        .flatten()
+        .map(|alpha| ((f_b + skew * alpha) / m, alpha));
     let (acc_b, alpha) = solved.unwrap_or_else(|| (Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)));
     let acc_w = kin.rot * acc_b;
     out[0..3].copy_from_slice(kin.v.as_slice());
@@ -209,6 +231,31 @@ mod tests {
                 (out[10 + c] - sol[3 + c]).abs() < 1e-12 * sol.norm(),
                 "{out:?} {sol:?}"
             );
+        }
+    }
+
+    /// The adjugate solve agrees with Cholesky on a positive definite matrix (to 1e-14 of the
+    /// solution, condition number about 10), and refuses what Cholesky refuses: an indefinite
+    /// matrix whose determinant is positive (two negative eigenvalues), a negative definite
+    /// one, a singular one and a NaN.
+    #[test]
+    fn the_adjugate_solve_agrees_with_cholesky_and_refuses_what_it_refuses() {
+        let a = Matrix3::new(
+            0.07, 0.004, -0.002, 0.004, 0.086, 0.001, -0.002, 0.001, 0.012,
+        );
+        let b = Vec3::new(0.2, -0.7, 0.4);
+        let x = solve_positive_definite(&a, &b).expect("positive definite");
+        let y = a.cholesky().expect("positive definite").solve(&b);
+        assert!((x - y).norm() < 1e-14 * y.norm(), "{x} {y}");
+        let refused = [
+            Matrix3::from_diagonal(&Vec3::new(-1.0, -2.0, 3.0)),
+            Matrix3::from_diagonal(&Vec3::new(-1.0, -2.0, -3.0)),
+            Matrix3::from_diagonal(&Vec3::new(1.0, 0.0, 3.0)),
+            Matrix3::from_diagonal(&Vec3::new(1.0, f64::NAN, 3.0)),
+        ];
+        for m in refused {
+            assert!(m.cholesky().is_none(), "{m}");
+            assert!(solve_positive_definite(&m, &b).is_none(), "{m}");
         }
     }
 
