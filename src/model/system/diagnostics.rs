@@ -43,18 +43,23 @@ impl System {
                 m.worst_mass = idx;
             }
         };
+        // The beads' largest speed and force, compared squared: one square root each at the
+        // end instead of two per bead (this runs after every RK4 step).
+        let mut speed2: f64 = 0.0;
+        let mut force2 = (0.0f64, 0usize);
         for s in &self.strands {
             for i in 0..s.particles {
                 let o = s.bead_offset + 6 * i;
-                let v = Vec3::new(y[o + 3], y[o + 4], y[o + 5]).norm();
-                m.max_speed_m_s = m.max_speed_m_s.max(v);
-                note(
-                    &mut m,
-                    sc.bead_force[s.bead_index + i].norm(),
-                    s.bead_index + i,
-                );
+                speed2 = speed2.max(Vec3::new(y[o + 3], y[o + 4], y[o + 5]).norm_squared());
+                let f2 = sc.bead_force[s.bead_index + i].norm_squared();
+                if f2 > force2.0 {
+                    force2 = (f2, s.bead_index + i);
+                }
             }
         }
+        m.max_speed_m_s = speed2.sqrt();
+        // No bead, or none with a force: noting 0 changes nothing, as before.
+        note(&mut m, force2.0.sqrt(), force2.1);
         for (b, body) in self.bodies.iter().enumerate() {
             let kin = &sc.kin[b];
             m.max_speed_m_s = m.max_speed_m_s.max(kin.v.norm());
