@@ -294,6 +294,16 @@ fn bad_command_values_are_refused_with_one_line_naming_the_flag() {
     }
 }
 
+/// A value typed with its unit and refused is shown in SI to a micrometre (22 ft is
+/// 6.7056 m, which an f64 prints as 6.7056000000000004), with no other unit suggested.
+#[test]
+fn a_value_with_its_unit_is_shown_in_si_rounded() {
+    let args = ["--hoist", "22ft", "--drag", "4.6"];
+    let stderr = refused(&settle(&args), "--hoist 22ft");
+    let says = "error: --hoist 22ft (6.7056 m) is outside [7.2, 10.4] m\n";
+    assert!(stderr.contains(says), "lacks {says:?}:\n{stderr}");
+}
+
 /// A bare number outside the range that fits in the other unit: the message suggests it.
 #[test]
 fn a_bare_number_that_fits_in_the_other_unit_is_suggested() {

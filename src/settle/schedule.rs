@@ -85,7 +85,8 @@ impl CommandError {
         let bare = typed.is_some_and(|t| t.parse::<f64>().is_ok());
         let value = match typed {
             Some(t) if bare => t.to_string(),
-            Some(t) => format!("{t} ({} {})", self.value, self.unit),
+            // To a micrometre (microradian): 22ft is 6.7056 m, not 6.7056000000000004 m.
+            Some(t) => format!("{t} ({} {})", (self.value * 1e6).round() / 1e6, self.unit),
             None => format!("{} {}", self.value, self.unit),
         };
         let [lo, hi] = self.range;
