@@ -432,15 +432,16 @@ fn other_commands_flags_are_checked_against_their_ranges() {
     }
 }
 
-/// `dragline maneuver --max-wall` bounds the whole run (about 19 s here unbounded): stopped in
-/// the start's settle (0.1 s) or in the manoeuvre (10 s: the start settles in about 4 s
-/// here), it exits 4 near the budget, says what stopped it, and keeps the rows written.
+/// `dragline maneuver --max-wall` bounds the whole run (about 8.6 s here unbounded): stopped in
+/// the start's settle (0.1 s) or in the manoeuvre (4 s: the start settles in about 2.1 s
+/// here, a busy machine may stop in it instead), it exits 4 near the budget, says what stopped
+/// it, and keeps the rows written.
 #[test]
 fn a_maneuver_past_its_wall_budget_stops_with_what_it_wrote() {
     let dir = tempfile::tempdir().expect("temp dir");
     let csv = dir.path().join("m.csv");
     let csv = csv.to_str().expect("UTF-8 path");
-    for budget in [0.1, 10.0] {
+    for budget in [0.1, 4.0] {
         let started = std::time::Instant::now();
         let out = Command::new(BIN)
             .args(["maneuver", "--paper-example", "--csv", csv, "--max-wall"])
