@@ -194,6 +194,9 @@ pub struct Simulator {
     nudges: u32,
     /// Most RK4 steps a settle may take ([`MAX_STEPS`] unless set).
     step_budget: u64,
+    /// The state is still the slack start of [`Simulator::new`]: no step taken, no state
+    /// placed or set. It is no equilibrium, so a static solve from it starts cold.
+    slack_start: bool,
 }
 
 fn knot(t_s: f64, c: &Command) -> Knot {
@@ -267,6 +270,7 @@ impl Simulator {
             certificate: None,
             nudges: 0,
             step_budget: MAX_STEPS,
+            slack_start: true,
             schedule,
             preset,
             sys,
@@ -436,6 +440,7 @@ impl Simulator {
         );
         self.t_s += dt;
         self.steps += 1;
+        self.slack_start = false;
         if self.steps % GUARD_EVERY == 0 && !self.sys.sheaves.is_empty() {
             // A sliding sheave split shortens one side: shrink the step if it now must be
             // smaller (never grow it within a settle).
@@ -582,10 +587,18 @@ impl Simulator {
             target.drag_length_m,
             target.boom_azimuth_rad,
         );
-        // The state is where the move starts: moved along the solution path from there.
+        // The state is where the move starts: moved along the solution path from there. From
+        // the slack start, which is no equilibrium and has no path to move along, the cold
+        // path's softened energies come first (74 iterations by `solve_from` for the
+        // reference rig at 14.6 ft drag, 39 by `solve_cold`).
         let from = self.drive(self.t_s, 0.0);
-        let solved = solve_from(&self.sys, &from, &self.y, &drive, opts)
-            .or_else(|_| solve_cold(&self.sys, &drive, opts));
+        let warm = |sim: &Self| solve_from(&sim.sys, &from, &sim.y, &drive, opts);
+        let cold = |sim: &Self| solve_cold(&sim.sys, &drive, opts);
+        let solved = if self.slack_start {
+            cold(self).or_else(|_| warm(self))
+        } else {
+            warm(self).or_else(|_| cold(self))
+        };
         let Ok(sol) = solved else {
             return false;
         };
@@ -610,6 +623,7 @@ impl Simulator {
             self.motion = motion;
         }
         self.static_iterations = Some(sol.iterations);
+        self.slack_start = false;
         self.y.copy_from_slice(&sol.state);
         self.good.copy_from_slice(&sol.state);
         self.t_s = end;
@@ -759,6 +773,7 @@ impl Simulator {
 
     /// Replace the state (for tests and warm starts from a static solve).
     pub fn set_state(&mut self, y: &[f64]) {
+        self.slack_start = false;
         self.y.copy_from_slice(y);
         self.good.copy_from_slice(y);
     }
