@@ -4,7 +4,7 @@
 #   docs/results.sh [--quick] [--rest-paper-only] [--only NAMES] [--skip NAMES] [--out FILE]
 #
 # NAMES is a comma-separated list of: settle, statics, tight_line, chart, record, node_latency,
-# node_latency_static, cyclone_latency, rest_times. Every figure in the page is parsed from the
+# node_latency_static, cyclone_latency, process, peers, rest_times. Every figure in the page is parsed from the
 # output of a command the script ran (criterion's estimates for the criterion benches, the
 # printed summary or JSON for the others); the page shows each command exactly as it was run.
 # Parts not run are listed in the page as not run.
@@ -22,10 +22,17 @@
 # (DRAGLINE_BIN if set, else target/release/dragline, built here) with the Python of .ci/venv if
 # there is one, else python3, which must import cyclonedds. Needs python3 (to read criterion's
 # JSON and write the page).
+#
+# process (benches/settle_process.py) times `dragline settle` as a whole process; with
+# SETTLE_BASELINE_REV=REV set, the build of commit REV runs in turn with it (built once from
+# `git archive REV` into $TARGET/baseline/, kept there for the next run). peers
+# (benches/peers/hanging_line.py) runs MoorPy and MoorDyn beside dragline on one hanging line,
+# with PEERS_PYTHON if set, else .venv-peers/bin/python if there is one, else python3; a tool
+# it cannot import is skipped and said so.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-ALL="settle,statics,tight_line,chart,record,node_latency,node_latency_static,cyclone_latency,rest_times"
+ALL="settle,statics,tight_line,chart,record,node_latency,node_latency_static,cyclone_latency,process,peers,rest_times"
 QUICK=0
 REST_PAPER_ONLY=0
 ONLY="$ALL"
@@ -38,7 +45,7 @@ while [ "$#" -gt 0 ]; do
         --skip) SKIP="$2"; shift ;;
         --out) OUT="$2"; shift ;;
         --rest-paper-only) REST_PAPER_ONLY=1 ;;
-        -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,31p' "$0"; exit 0 ;;
         *) echo "results.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -87,9 +94,25 @@ if [ "${#bench_targets[@]}" -gt 0 ]; then
     echo "results.sh: building the benches" >&2
     cargo bench --no-run "${bench_targets[@]}" >&2
 fi
-if wanted cyclone_latency && [ -z "${DRAGLINE_BIN:-}" ]; then
+if { wanted cyclone_latency || wanted process || wanted peers; } && [ -z "${DRAGLINE_BIN:-}" ]; then
     echo "results.sh: building the node" >&2
     cargo build --release --bin dragline >&2
+fi
+SETTLE_BASELINE_BIN=""
+if wanted process && [ -n "${SETTLE_BASELINE_REV:-}" ]; then
+    rev=$(git rev-parse --short=7 "$SETTLE_BASELINE_REV^{commit}")
+    SETTLE_BASELINE_BIN="$TARGET/baseline/$rev/dragline"
+    if [ ! -x "$SETTLE_BASELINE_BIN" ]; then
+        echo "results.sh: building the baseline $rev" >&2
+        src="$TARGET/baseline/src-$rev"
+        rm -rf "$src" && mkdir -p "$src"
+        git archive "$rev" | tar -x -C "$src"
+        CARGO_TARGET_DIR="$TARGET/baseline/target" cargo build --release --bin dragline \
+            --manifest-path "$src/Cargo.toml" >&2
+        mkdir -p "$(dirname "$SETTLE_BASELINE_BIN")"
+        cp "$TARGET/baseline/target/release/dragline" "$SETTLE_BASELINE_BIN"
+        rm -rf "$src"
+    fi
 fi
 if wanted rest_times; then
     echo "results.sh: building the examples" >&2
@@ -134,6 +157,21 @@ if wanted cyclone_latency; then
     [ -n "${DRAGLINE_BIN:-}" ] && peer_env+=("DRAGLINE_BIN=$DRAGLINE_BIN")
     run cyclone_latency "${peer_env[@]}" -- \
         .ci/netns-run "$peer_py" benches/peers/cyclone_latency.py "${peer_args[@]}"
+fi
+bin_env=()
+[ -n "${DRAGLINE_BIN:-}" ] && bin_env+=("DRAGLINE_BIN=$DRAGLINE_BIN")
+if wanted process; then
+    proc_args=(--json)
+    [ "$QUICK" = 1 ] && proc_args+=(--runs 5)
+    [ -n "$SETTLE_BASELINE_BIN" ] && proc_args+=(--vs "$SETTLE_BASELINE_BIN")
+    run process "${bin_env[@]}" -- python3 benches/settle_process.py "${proc_args[@]}"
+fi
+if wanted peers; then
+    peers_py="${PEERS_PYTHON:-python3}"
+    [ -z "${PEERS_PYTHON:-}" ] && [ -x .venv-peers/bin/python ] && peers_py=.venv-peers/bin/python
+    peers_env=("${bin_env[@]}")
+    [ "$QUICK" = 1 ] && peers_env+=(RUNS=5 MOORDYN_RUNS=1)
+    run peers "${peers_env[@]}" -- "$peers_py" benches/peers/hanging_line.py
 fi
 if wanted rest_times; then
     cases=("PRESET=project" "PRESET=linear" "PRESET=paper")
@@ -485,6 +523,77 @@ if ran("cyclone_latency"):
         err = summary_lines(read(os.path.join(logs, "cyclone_latency.err")), lambda l: l.startswith("cyclone_latency:"))
         w("No figures: the peer printed none" + (f" ({err[-1].strip()})" if err else "") + ".")
         w("")
+
+# --- dragline settle as a process ---
+def last_json(text):
+    for l in reversed(text.splitlines()):
+        if l.startswith("{"):
+            try:
+                return json.loads(l)
+            except ValueError:
+                return None
+    return None
+
+if ran("process"):
+    w("## `dragline settle` as a process (`benches/settle_process.py`)")
+    w("")
+    section_cmd("process")
+    r = last_json(outs("process")[0])
+    if r:
+        w(f"`{r['command']}` on the embedded reference rig: wall time from the process's start to")
+        w("its exit (`time.perf_counter` around `subprocess.run`), and the settle's own wall time")
+        w("and iterations from its JSON report. With a baseline the two builds run in turn and the")
+        w("ratio is the median of the pairs' ratios.")
+        w("")
+        w("| build | runs | wall, median | min | max | in the engine, median | method, iterations |")
+        w("|---|---|---|---|---|---|---|")
+        rows = [("this commit", r["this"])]
+        if "baseline" in r:
+            rows.append((f"baseline `{r['baseline']['binary']}`", r["baseline"]))
+        for label, t in rows:
+            its = t["iterations"] if t["iterations"] is not None else "RK4"
+            w(f"| {label} | {t['runs']} | {fmt_s(t['wall_s'])} | {fmt_s(t['wall_min_s'])} | {fmt_s(t['wall_max_s'])} "
+              f"| {fmt_s(t['engine_s'])} | {t['method'] or 'dynamic'}, {its} |")
+        w("")
+        if "ratio" in r:
+            w(f"This commit / baseline, median of the pairs: {r['ratio']:.4f}.")
+        w(f"The target ({r['target_s'] * 1e3:.0f} ms) is " + ("met." if r["met"] else "**not met**."))
+        w("")
+    else:
+        w("No figures: the script printed none.")
+        w("")
+
+# --- one hanging line beside MoorPy and MoorDyn ---
+if ran("peers"):
+    w("## One hanging line beside MoorPy and MoorDyn (`benches/peers/hanging_line.py`)")
+    w("")
+    section_cmd("peers")
+    text = outs("peers")[0]
+    table = [l for l in text.splitlines() if l.startswith("|")]
+    w("The line of `config/hanging-line.yaml` solved by each tool in the same run; each end")
+    w("tension against Irvine's elastic catenary, solved by the script itself:")
+    w("")
+    for l in text.splitlines():
+        if l.startswith("Irvine"):
+            w(f"    {l}")
+            w("")
+    for l in table:
+        w(l)
+    w("")
+    walls = {}
+    for l in table[2:]:
+        cells = [c.strip() for c in l.strip("|").split("|")]
+        mm = re.match(r"([\d.]+) (ms|s)$", cells[3]) if len(cells) > 3 else None
+        if mm:
+            walls[cells[0]] = float(mm.group(1)) * (1e-3 if mm.group(2) == "ms" else 1.0)
+    moorpy = next((v for k, v in walls.items() if k.startswith("MoorPy")), None)
+    lib = walls.get("dragline library (in process)")
+    if moorpy and lib:
+        w(f"dragline's settle in process / MoorPy's catenary: {lib / moorpy:.2f}.")
+    for l in text.splitlines():
+        if l.startswith("skipped:"):
+            w(f"Skipped: {l[len('skipped:'):].strip()}")
+    w("")
 
 # --- rest times ---
 if ran("rest_times"):
