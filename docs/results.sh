@@ -275,7 +275,10 @@ w("")
 all_parts = m.get("all", "").split(",")
 not_run = [p for p in all_parts if not ran(p)]
 
-def section_cmd(name):
+def section(name, title):
+    """The part's heading, then each command as it was run and its wall time."""
+    w(f"## {title}")
+    w("")
     for c, st, t in zip(cmds(name), status(name), secs(name)):
         w(f"    {c}")
     tot = sum(secs(name))
@@ -286,9 +289,7 @@ def section_cmd(name):
 
 # --- settle ---
 if ran("settle"):
-    w("## The dynamic settle (`benches/settle.rs`)")
-    w("")
-    section_cmd("settle")
+    section("settle", "The dynamic settle (`benches/settle.rs`)")
     step = crit.get("engine/rk4_step")
     warm = crit.get("engine/warm_settle_0.5ft_drag_step")
     cold = crit.get("engine/cold_settle")
@@ -315,9 +316,7 @@ if ran("settle"):
 
 # --- statics ---
 if ran("statics"):
-    w("## The static solve (`benches/statics.rs`)")
-    w("")
-    section_cmd("statics")
+    section("statics", "The static solve (`benches/statics.rs`)")
     names = [("statics/warm_shorten_0.5ft", "warm, 14.6 → 14.1 ft"),
              ("statics/warm_pay_out_0.5ft", "warm, 14.1 → 14.6 ft (paid out)"),
              ("statics/unmoved_shorten_0.5ft", "warm, 14.6 → 14.1 ft, guess not moved (`solve`)"),
@@ -346,9 +345,7 @@ if ran("statics"):
 
 # --- tight_line ---
 if ran("tight_line"):
-    w("## Rated loads, margins and the payload estimate (`benches/tight_line.rs`)")
-    w("")
-    section_cmd("tight_line")
+    section("tight_line", "Rated loads, margins and the payload estimate (`benches/tight_line.rs`)")
     names = [("tight_line/warm_solve", "warm solve, 14.6 → 14.1 ft (baseline)"),
              ("tight_line/assess", "`tight_line::assess` of that equilibrium (every answer carries it)"),
              ("tight_line/margins_hanging", "both margins from it (hanging, hoist 26.25 ft)"),
@@ -375,9 +372,7 @@ if ran("tight_line"):
 
 # --- chart ---
 if ran("chart"):
-    w("## The pose chart (`benches/chart.rs`)")
-    w("")
-    section_cmd("chart")
+    section("chart", "The pose chart (`benches/chart.rs`)")
     one = crit.get("chart/three cycles, 51 points, 1 thread(s)")
     two = crit.get("chart/three cycles, 51 points, 2 thread(s)")
     held = crit.get("chart/three cycles, 51 points, 1 thread(s), 0.1 s rest hold")
@@ -405,9 +400,7 @@ if ran("chart"):
 
 # --- record ---
 if ran("record"):
-    w("## Recording throughput (`benches/record.rs`)")
-    w("")
-    section_cmd("record")
+    section("record", "Recording throughput (`benches/record.rs`)")
     text = outs("record")[0]
     rows = []
     for l in text.splitlines():
@@ -429,9 +422,7 @@ if ran("record"):
 
 # --- node latency ---
 def latency(name, title):
-    w(f"## {title}")
-    w("")
-    section_cmd(name)
+    section(name, title)
     text = outs(name)[0]
     blocks = {}
     cur = None
@@ -477,9 +468,7 @@ if ran("node_latency_static"):
 
 # --- the Cyclone DDS peer ---
 if ran("cyclone_latency"):
-    w("## Command to answer as a Cyclone DDS peer sees it (`benches/peers/cyclone_latency.py`)")
-    w("")
-    section_cmd("cyclone_latency")
+    section("cyclone_latency", "Command to answer as a Cyclone DDS peer sees it (`benches/peers/cyclone_latency.py`)")
     r = None
     for l in reversed(outs("cyclone_latency")[0].splitlines()):
         if l.startswith("{"):
@@ -535,9 +524,7 @@ def last_json(text):
     return None
 
 if ran("process"):
-    w("## `dragline settle` as a process (`benches/settle_process.py`)")
-    w("")
-    section_cmd("process")
+    section("process", "`dragline settle` as a process (`benches/settle_process.py`)")
     r = last_json(outs("process")[0])
     if r:
         w(f"`{r['command']}`, the embedded reference rig.")
@@ -566,9 +553,7 @@ if ran("process"):
 
 # --- one hanging line beside MoorPy and MoorDyn ---
 if ran("peers"):
-    w("## One hanging line beside MoorPy and MoorDyn (`benches/peers/hanging_line.py`)")
-    w("")
-    section_cmd("peers")
+    section("peers", "One hanging line beside MoorPy and MoorDyn (`benches/peers/hanging_line.py`)")
     text = outs("peers")[0]
     table = [l for l in text.splitlines() if l.startswith("|")]
     w("The line of `config/hanging-line.yaml` solved by each tool in the same run; each end")
