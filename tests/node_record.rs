@@ -889,6 +889,7 @@ fn roll_over_run(domain: u16, limit: &str) -> (tempfile::TempDir, Vec<PathBuf>, 
 
     let files = bag_files(dir.path());
     assert!(files.len() >= 4, "{files:?}");
+    eprintln!("{limit}: {} files of one run", files.len());
     let indices: Vec<u32> = files.iter().map(|f| file_index(f)).collect();
     assert_eq!(indices, (0..files.len() as u32).collect::<Vec<_>>());
     let stems: BTreeSet<String> = files
@@ -899,7 +900,12 @@ fn roll_over_run(domain: u16, limit: &str) -> (tempfile::TempDir, Vec<PathBuf>, 
         })
         .collect();
     assert_eq!(stems.len(), 1, "one run, one stem: {stems:?}");
-    // Every file finished with its summary and its metadata.
+    // Every file finished with its summary and its metadata, spanning less than the duration
+    // limit (1.5 s under a size limit, to catch a run that never rolls over by time).
+    let span_ns = limit
+        .strip_prefix("max_bag_duration:=")
+        .and_then(|v| v.parse::<f64>().ok())
+        .map_or(1_500_000_000, |s| (s * 1e9) as u64);
     let bag = read_bag(&files, false);
     let mut previous_end = 0;
     for f in bag["files"].as_array().expect("files") {
@@ -911,7 +917,7 @@ fn roll_over_run(domain: u16, limit: &str) -> (tempfile::TempDir, Vec<PathBuf>, 
             s["message_end_time"].as_u64().unwrap_or(0),
         );
         assert!(
-            b - a < 1_500_000_000,
+            b - a < span_ns,
             "{} spans {} ms",
             f["path"],
             (b - a) / 1_000_000
@@ -950,7 +956,7 @@ fn files_roll_over_by_duration_without_losing_a_message() {
         return;
     }
     let _serial = serial();
-    let (_dir, files, bag) = roll_over_run(63, "max_bag_duration:=1.5");
+    let (_dir, files, bag) = roll_over_run(63, "max_bag_duration:=0.75");
     // One run directory: metadata.yaml lists every file in roll-over order, `rosbags` reads
     // them all, and `dragline replay` replays the directory as one recording.
     let run_dir = files[0].parent().expect("run directory").to_path_buf();
