@@ -592,12 +592,12 @@ impl Simulator {
         // path's softened energies come first (74 iterations by `solve_from` for the
         // reference rig at 14.6 ft drag, 39 by `solve_cold`).
         let from = self.drive(self.t_s, 0.0);
-        let warm = |sim: &Self| solve_from(&sim.sys, &from, &sim.y, &drive, opts);
-        let cold = |sim: &Self| solve_cold(&sim.sys, &drive, opts);
+        let warm = || solve_from(&self.sys, &from, &self.y, &drive, opts);
+        let cold = || solve_cold(&self.sys, &drive, opts);
         let solved = if self.slack_start {
-            cold(self).or_else(|_| warm(self))
+            cold().or_else(|_| warm())
         } else {
-            warm(self).or_else(|_| cold(self))
+            warm().or_else(|_| cold())
         };
         let Ok(sol) = solved else {
             return false;
