@@ -238,6 +238,16 @@ def secs(name):
 def ran(name):
     return bool(cmds(name))
 
+def last_json(text):
+    """The last line of `text` that starts a JSON object, parsed (None if none, or not JSON)."""
+    for l in reversed(text.splitlines()):
+        if l.startswith("{"):
+            try:
+                return json.loads(l)
+            except ValueError:
+                return None
+    return None
+
 def summary_lines(text, pred):
     return [l.rstrip() for l in text.splitlines() if pred(l)]
 
@@ -469,14 +479,7 @@ if ran("node_latency_static"):
 # --- the Cyclone DDS peer ---
 if ran("cyclone_latency"):
     section("cyclone_latency", "Command to answer as a Cyclone DDS peer sees it (`benches/peers/cyclone_latency.py`)")
-    r = None
-    for l in reversed(outs("cyclone_latency")[0].splitlines()):
-        if l.startswith("{"):
-            try:
-                r = json.loads(l)
-            except ValueError:
-                pass
-            break
+    r = last_json(outs("cyclone_latency")[0])
     if r:
         w(f"The real node (`dragline node`, engine {r['engine']}, recording on) and an Eclipse Cyclone DDS")
         w(f"{r['cyclonedds']} Python peer on one loopback: hoist {r['hoist_ft']} ft published once, then the drag")
@@ -514,15 +517,6 @@ if ran("cyclone_latency"):
         w("")
 
 # --- dragline settle as a process ---
-def last_json(text):
-    for l in reversed(text.splitlines()):
-        if l.startswith("{"):
-            try:
-                return json.loads(l)
-            except ValueError:
-                return None
-    return None
-
 if ran("process"):
     section("process", "`dragline settle` as a process (`benches/settle_process.py`)")
     r = last_json(outs("process")[0])
